@@ -1,0 +1,70 @@
+# Jupyter Book 1.x configuration
+title: "Diagonal control using the SVD and the Jacobian matrix"
+author: "The decoupling project, after T. Dehaeze"
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns:
+  - .venv
+  - _build
+  - "**.ipynb_checkpoints"
+  - "**/.ipynb_checkpoints"
+  - README.md
+  - tests
+  - benchmarks
+  - src
+  - tools
+  - .ci
+
+execute:
+  execute_notebooks: force
+  timeout: 900
+  raise_on_error: true
+  allow_errors: false
+  stderr_output: show
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+    - substitution
+
+html:
+  favicon: book/_static/favicon.svg
+  use_repository_button: false
+  use_issues_button: false
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  colab_url: ""
+  thebe: false
+
+latex:
+  latex_documents:
+    targetname: book.tex
+
+sphinx:
+  local_extensions:
+    local_mathjax: book/_ext
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
+  config:
+    html_context:
+      default_mode: light
+    html_show_copyright: false
+    numfig: true
+    numfig_secnum_depth: 1
+    math_numfig: true
+    math_eqref_format: "({number})"
+    mathjax_path: "mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML"
+    nb_merge_streams: true
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    napoleon_numpy_docstring: true
+    napoleon_google_docstring: false
+    suppress_warnings: ["mystnb.unknown_mime_type"]

@@ -1,0 +1,16 @@
+# Table of contents: chapters numbered like the report's sections
+format: jb-book
+root: book/intro
+parts:
+  - caption: The report
+    numbered: true
+    chapters:
+      - file: book/ch1_gravimeter
+      - file: book/ch2_analytical_model
+      - file: book/ch3_planar_stiffness
+      - file: book/ch4_spatial_stiffness
+      - file: book/ch5_stewart_platform
+  - caption: Beyond the report
+    chapters:
+      - file: book/actuator_placement
+      - file: book/api

@@ -1,0 +1,195 @@
+"""Input checks shared by the public functions.
+
+Every public function of :mod:`decoupling` validates its arguments with these
+helpers, so that bad input raises a :class:`ValueError` or :class:`TypeError`
+that names the argument and says what was expected, instead of a bare numpy
+error, an ``IndexError`` or a silent NaN.
+"""
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+__all__ = [
+    "as_array",
+    "as_square",
+    "as_frequencies",
+    "as_positive",
+    "as_nonnegative",
+    "as_statespace",
+]
+
+
+def _describe(x) -> str:
+    if isinstance(x, np.ndarray):
+        return f"array of shape {x.shape} and dtype {x.dtype}"
+    return f"{type(x).__name__}"
+
+
+def as_array(x, name: str, *, ndim=None, min_ndim=None, shape=None,
+             dtype=float, allow_complex=False, finite=True) -> np.ndarray:
+    """Return ``x`` as a numpy array after checking it.
+
+    Parameters
+    ----------
+    x : array_like
+        The value to check.
+    name : str
+        Name of the argument, used in the error messages.
+    ndim : int or tuple of int, optional
+        Allowed numbers of dimensions.
+    min_ndim : int, optional
+        Smallest allowed number of dimensions.
+    shape : tuple, optional
+        Expected shape; ``None`` entries match any length.
+    dtype : {float, complex}
+        Target dtype. With ``float``, complex input raises unless
+        ``allow_complex`` is set.
+    allow_complex : bool
+        Accept complex values (the result is then complex).
+    finite : bool
+        Reject NaN and infinite entries.
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Raises
+    ------
+    TypeError
+        If ``x`` is not numeric, or complex where real values are expected.
+    ValueError
+        If the shape is wrong or entries are not finite.
+    """
+    if isinstance(x, (str, bytes)) or x is None:
+        raise TypeError(f"{name} must be a numeric array, got {_describe(x)}")
+    try:
+        arr = np.asarray(x)
+    except Exception as exc:  # ragged lists and the like
+        raise TypeError(f"{name} must be a numeric array: {exc}") from None
+    if arr.dtype == object or not (np.issubdtype(arr.dtype, np.number)
+                                   or arr.dtype == bool):
+        raise TypeError(f"{name} must be a numeric array, got {_describe(arr)}")
+    if np.iscomplexobj(arr):
+        if not (allow_complex or dtype is complex):
+            raise TypeError(f"{name} must be real, got complex values "
+                            f"(frequencies are real numbers in rad/s)")
+        arr = arr.astype(complex)
+    else:
+        arr = arr.astype(complex if dtype is complex else float)
+    if ndim is not None:
+        allowed = (ndim,) if isinstance(ndim, int) else tuple(ndim)
+        if arr.ndim not in allowed:
+            raise ValueError(f"{name} must have {' or '.join(map(str, allowed))} "
+                             f"dimension(s), got shape {arr.shape}")
+    if min_ndim is not None and arr.ndim < min_ndim:
+        raise ValueError(f"{name} must have at least {min_ndim} dimensions, "
+                         f"got shape {arr.shape}")
+    if shape is not None:
+        if arr.ndim != len(shape) or any(
+                s is not None and s != a for s, a in zip(shape, arr.shape)):
+            want = "(" + ", ".join("n" if s is None else str(s) for s in shape) + ")"
+            raise ValueError(f"{name} must have shape {want}, got {arr.shape}")
+    if arr.size == 0:
+        raise ValueError(f"{name} must not be empty, got shape {arr.shape}")
+    if finite and not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must contain only finite values "
+                         f"(found NaN or inf)")
+    return arr
+
+
+def as_square(x, name: str, *, allow_complex=True, stacked=True) -> np.ndarray:
+    """Return ``x`` as an array of square matrices ``(..., n, n)``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`as_array`; ``ValueError`` also when the last two axes
+        differ in length.
+    """
+    arr = as_array(x, name, min_ndim=2, allow_complex=allow_complex)
+    if not stacked and arr.ndim != 2:
+        raise ValueError(f"{name} must be a 2-D matrix, got shape {arr.shape}")
+    if arr.shape[-1] != arr.shape[-2]:
+        raise ValueError(f"{name} must be square in its last two axes, got "
+                         f"shape {arr.shape}")
+    return arr
+
+
+def as_frequencies(omega, name: str = "omega", *, allow_zero=True) -> np.ndarray:
+    """Return angular frequencies [rad/s] as a 1-D float array.
+
+    Raises
+    ------
+    TypeError
+        If ``omega`` is complex (pass real frequencies in rad/s, not ``j*w``).
+    ValueError
+        If ``omega`` is empty, not 0-D/1-D, not finite, or negative.
+    """
+    arr = as_array(omega, name, ndim=(0, 1))
+    arr = np.atleast_1d(arr)
+    if np.any(arr < 0) or (not allow_zero and np.any(arr == 0)):
+        bound = "positive" if not allow_zero else "non-negative"
+        raise ValueError(f"{name} must be {bound} angular frequencies in rad/s, "
+                         f"got min {arr.min():g}")
+    return arr
+
+
+def as_positive(x, name: str) -> float:
+    """Return a strictly positive finite scalar.
+
+    Raises
+    ------
+    TypeError
+        If ``x`` is not a real number.
+    ValueError
+        If ``x`` is not finite or not > 0.
+    """
+    if isinstance(x, bool) or not isinstance(x, (numbers.Real, np.floating,
+                                                  np.integer)):
+        if isinstance(x, np.ndarray) and x.ndim == 0 and np.isrealobj(x):
+            x = x.item()
+        else:
+            raise TypeError(f"{name} must be a real number, got {_describe(x)}")
+    x = float(x)
+    if not np.isfinite(x) or x <= 0:
+        raise ValueError(f"{name} must be a positive finite number, got {x!r}")
+    return x
+
+
+def as_nonnegative(x, name: str) -> float:
+    """Return a non-negative finite scalar (see :func:`as_positive`)."""
+    if isinstance(x, bool) or not isinstance(x, (numbers.Real, np.floating,
+                                                  np.integer)):
+        raise TypeError(f"{name} must be a real number, got {_describe(x)}")
+    x = float(x)
+    if not np.isfinite(x) or x < 0:
+        raise ValueError(f"{name} must be a non-negative finite number, got {x!r}")
+    return x
+
+
+def as_statespace(G, name: str = "G"):
+    """Check that ``G`` is a continuous-time :class:`control.StateSpace`.
+
+    Transfer functions are converted to state space.
+
+    Raises
+    ------
+    TypeError
+        If ``G`` is not a python-control LTI system.
+    ValueError
+        If ``G`` is discrete-time or its matrices are not finite.
+    """
+    import control as ct
+
+    if isinstance(G, ct.TransferFunction):
+        G = ct.ss(G)
+    if not isinstance(G, ct.StateSpace):
+        raise TypeError(f"{name} must be a control.StateSpace, got {_describe(G)}")
+    if G.dt not in (0, None):
+        raise ValueError(f"{name} must be continuous-time, got dt={G.dt}")
+    for part in ("A", "B", "C", "D"):
+        if not np.all(np.isfinite(getattr(G, part))):
+            raise ValueError(f"{name}.{part} contains NaN or inf")
+    return G

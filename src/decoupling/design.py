@@ -1,0 +1,165 @@
+"""Diagonal controllers and closed loops.
+
+Controllers are :class:`control.StateSpace` objects with named signals: a
+controller's inputs are the plant's outputs it reads, its outputs the plant
+inputs it drives.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._freqresp import freqresp
+from ._lti import transform
+from ._validate import as_array, as_positive, as_statespace
+
+__all__ = [
+    "diagonal_controller",
+    "loop_gain",
+    "jacobian_controller",
+    "svd_controller",
+    "close_loop",
+]
+
+
+def diagonal_controller(G, wc, w0):
+    """Diagonal low-pass controller with unit loop gain at ``wc``.
+
+    ``K_i(s) = G0_i / (1 + s/w0)`` with ``G0_i`` such that
+    ``|K_i(j wc) G_ii(j wc)| = 1`` (report, sections 1.9 and 5.8).
+
+    Parameters
+    ----------
+    G : control.StateSpace
+        Square (decoupled) plant, ``n x n``.
+    wc : float
+        Crossover frequency [rad/s], > 0.
+    w0 : float
+        Controller pole [rad/s], > 0.
+
+    Returns
+    -------
+    control.StateSpace
+        ``n`` states; inputs named after ``G``'s outputs, outputs after
+        ``G``'s inputs.
+
+    Raises
+    ------
+    ValueError
+        If ``G`` is not square, ``wc`` or ``w0`` not positive, or a diagonal
+        element of ``G(j wc)`` is zero.
+    TypeError
+        If ``G`` is not an LTI system.
+    """
+    import control as ct
+
+    G = as_statespace(G)
+    if G.ninputs != G.noutputs:
+        raise ValueError(f"G must be square, got {G.noutputs} outputs and "
+                         f"{G.ninputs} inputs")
+    wc = as_positive(wc, "wc")
+    w0 = as_positive(w0, "w0")
+    d = np.abs(np.diagonal(freqresp(G, wc)[0]))
+    if np.any(d == 0):
+        raise ValueError(f"G has a zero diagonal element at wc: "
+                         f"{np.flatnonzero(d == 0).tolist()}")
+    lp = 1.0 / abs(1.0 / (1.0 + 1j * wc / w0))
+    G0 = lp / d
+    n = G.ninputs
+    return ct.ss(-w0 * np.eye(n), w0 * np.eye(n), np.diag(G0), np.zeros((n, n)),
+                 inputs=list(G.output_labels), outputs=list(G.input_labels),
+                 name="K")
+
+
+def loop_gain(G, K):
+    """Loop gain ``L = K G`` (plant first), inputs of ``G`` to outputs of ``K``."""
+    import control as ct
+
+    return ct.series(as_statespace(G), as_statespace(K, "K"))
+
+
+def jacobian_controller(K, Ja, Jt, *, inputs, outputs):
+    """Full controller ``pinv(Jt^T) K pinv(Ja)`` from sensors to actuators.
+
+    Parameters
+    ----------
+    K : control.StateSpace, n x n
+        Controller in the cartesian frame.
+    Ja : array_like, shape (ns, n) or None
+        Sensor Jacobian (``None``: identity).
+    Jt : array_like, shape (na, n)
+        Actuator Jacobian.
+    inputs, outputs : list of str
+        Sensor names (ns) and actuator names (na).
+
+    Returns
+    -------
+    control.StateSpace, na outputs, ns inputs
+    """
+    K = as_statespace(K, "K")
+    Jt = as_array(Jt, "Jt", ndim=2)
+    Tin = None if Ja is None else np.linalg.pinv(as_array(Ja, "Ja", ndim=2))
+    return transform(K, np.linalg.pinv(Jt.T), Tin, inputs=inputs, outputs=outputs)
+
+
+def svd_controller(K, U, V, *, inputs, outputs):
+    """Full controller ``V^-H K U^-1[:m]`` from sensors to actuators.
+
+    Parameters
+    ----------
+    K : control.StateSpace, m x m
+        Diagonal controller of the SVD plant.
+    U : ndarray, shape (p, p)
+    V : ndarray, shape (m, m)
+    inputs, outputs : list of str
+        Sensor names (p) and actuator names (m).
+    """
+    K = as_statespace(K, "K")
+    U = as_array(U, "U", ndim=2)
+    V = as_array(V, "V", ndim=2)
+    m = V.shape[0]
+    return transform(K, np.linalg.inv(V.T), np.linalg.inv(U)[:m, :],
+                     inputs=inputs, outputs=outputs)
+
+
+def close_loop(G, K):
+    """Close ``u = -K y`` around the last inputs/outputs of ``G``.
+
+    ``K`` reads the last ``K.ninputs`` outputs of ``G`` and drives its last
+    ``K.noutputs`` inputs (negative feedback): the lower LFT ``G.lft(-K)``
+    of the report's ``lft(G, -K)``.
+
+    Parameters
+    ----------
+    G : control.StateSpace
+        Plant with exogenous inputs/outputs first, then the control channels.
+    K : control.StateSpace
+        Controller.
+
+    Returns
+    -------
+    control.StateSpace
+        From the remaining inputs of ``G`` to its remaining outputs, names
+        kept.
+
+    Raises
+    ------
+    ValueError
+        If ``K`` has more channels than ``G``, or its signal names do not
+        match the channels of ``G`` they are connected to.
+    """
+    G = as_statespace(G)
+    K = as_statespace(K, "K")
+    nu, ny = K.noutputs, K.ninputs
+    if nu >= G.ninputs or ny >= G.noutputs:
+        raise ValueError(f"K ({K.noutputs}x{K.ninputs}) leaves no exogenous "
+                         f"channel of G ({G.noutputs}x{G.ninputs})")
+    g_in, g_out = list(G.input_labels), list(G.output_labels)
+    k_in, k_out = list(K.input_labels), list(K.output_labels)
+    if k_in != g_out[-ny:] and not all(n.startswith("u[") for n in k_in):
+        raise ValueError(f"K's inputs {k_in} do not match G's last outputs "
+                         f"{g_out[-ny:]}")
+    if k_out != g_in[-nu:] and not all(n.startswith("y[") for n in k_out):
+        raise ValueError(f"K's outputs {k_out} do not match G's last inputs "
+                         f"{g_in[-nu:]}")
+    CL = G.lft(-K, nu=nu, ny=ny)
+    return transform(CL, inputs=g_in[:-nu], outputs=g_out[:-ny])

@@ -1,0 +1,520 @@
+"""Analytic rebuilds of the report's two plants on one rigid-body builder.
+
+The Simscape models of the report cannot run here. Both plants are rebuilt
+from their mechanical facts as a rigid body (planar: 3 DoF, spatial: 6 DoF)
+held by spring-damper elements and driven by force actuators, with point
+accelerometers. :class:`RigidBodyModel` is that builder;
+:func:`gravimeter` and :func:`stewart_platform` are two instances of it.
+
+Model
+-----
+Generalised coordinates ``X`` of the body's centre of mass {M}:
+``[x, y, Rz]`` (planar) or ``[x, y, z, Rx, Ry, Rz]`` (spatial), small
+rotations, ``Rz`` counter-clockwise positive. Every elastic element ``i``
+(axial spring ``k_i``, damper ``c_i``) acts along the unit vector ``s_i`` at
+the body point ``b_i``; its elongation is ``dL_i = J_i (X - W)`` where ``W``
+is the rigid motion of the ground expressed at {M} and ``J_i = [s_i, b_i x
+s_i]`` (for a strut the ground end ``a_i = b_i - L_i s_i`` has ``a_i x s_i =
+b_i x s_i``, so body and ground share the same Jacobian row). Actuator
+forces ``tau`` act along their own struts, ``F = J_a^T tau``::
+
+    M Xdd + C (Xd - Wd) + K (X - W) = J_a^T tau,
+    K = J_s^T diag(k) J_s,   C = J_s^T diag(c) J_s.
+
+The state is ``[X - W, Xd - Wd]`` (relative motion); the ground inputs are
+ground *accelerations* ``Wdd``, so every transfer is proper and the transfer
+from ``Wdd`` to the absolute acceleration ``Xdd`` is the (dimensionless)
+transmissibility. A sensor at body point ``p`` measures the absolute
+acceleration ``P(p) Xdd`` in world axes (:func:`kinematics.point_jacobian`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from . import kinematics
+from ._validate import as_array, as_frequencies, as_nonnegative, as_positive
+
+__all__ = [
+    "RigidBodyModel",
+    "GRAVIMETER_PARAMETERS",
+    "STEWART_PARAMETERS",
+    "gravimeter_parameters",
+    "gravimeter_model",
+    "gravimeter",
+    "stewart_model",
+    "stewart_platform",
+    "stewart_jacobian",
+]
+
+
+@dataclass(frozen=True)
+class RigidBodyModel:
+    """A rigid body on spring-damper elements, force actuators and sensors.
+
+    Parameters
+    ----------
+    mass_matrix : ndarray, shape (3, 3) or (6, 6)
+        Mass matrix at the centre of mass [kg, kg m^2]; symmetric positive
+        definite.
+    spring_points, spring_dirs : ndarray, shape (ns, d)
+        Points [m] (relative to the centre of mass, world axes) and
+        directions of the elastic elements; ``d = 2`` or ``3``.
+    stiffness : ndarray, shape (ns,)
+        Axial stiffness of each element [N/m], > 0.
+    damping : ndarray, shape (ns,)
+        Axial viscous damping of each element [N/(m/s)], >= 0.
+    actuator_points, actuator_dirs : ndarray, shape (na, d)
+        Points and directions of the force actuators; a positive force
+        pushes the body along ``+s``.
+    sensor_points : ndarray, shape (nsens, d)
+        Accelerometer locations [m]. Each measures all ``d`` translation
+        axes (and the angular accelerations if ``sensor_angular``).
+    input_names : tuple of str, length na
+    output_names : tuple of str
+        Length ``nsens * d``, or ``nsens * ndof`` with ``sensor_angular``.
+    dof_names : tuple of str
+        Names of the absolute acceleration outputs of the centre of mass
+        (disturbance plant only).
+    ground_names : tuple of str
+        Names of the ground acceleration inputs (disturbance plant only).
+
+    Raises
+    ------
+    ValueError, TypeError
+        On inconsistent shapes, non-finite values, a mass matrix that is not
+        symmetric positive definite, non-positive stiffness or negative
+        damping.
+    """
+
+    mass_matrix: np.ndarray
+    spring_points: np.ndarray
+    spring_dirs: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    actuator_points: np.ndarray
+    actuator_dirs: np.ndarray
+    sensor_points: np.ndarray
+    input_names: tuple
+    output_names: tuple
+    dof_names: tuple
+    ground_names: tuple
+    name: str = "plant"
+    sensor_angular: bool = False
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def __post_init__(self):
+        M = as_array(self.mass_matrix, "mass_matrix", ndim=2)
+        n = M.shape[0]
+        if M.shape not in ((3, 3), (6, 6)):
+            raise ValueError(f"mass_matrix must be (3, 3) or (6, 6), got {M.shape}")
+        if not np.allclose(M, M.T, rtol=1e-12, atol=0):
+            raise ValueError("mass_matrix must be symmetric")
+        if np.min(np.linalg.eigvalsh(M)) <= 0:
+            raise ValueError("mass_matrix must be positive definite (masses and "
+                             "inertias > 0)")
+        d = 2 if n == 3 else 3
+        b, s, k = kinematics.normalise_struts(
+            self.spring_points, self.spring_dirs, self.stiffness,
+            names=("spring_points", "spring_dirs", "stiffness"))
+        if b.shape[1] != d:
+            raise ValueError(f"spring_points must have {d} columns for a "
+                             f"{n}-DoF body, got {b.shape}")
+        c = as_array(self.damping, "damping", shape=(b.shape[0],))
+        if np.any(c < 0):
+            raise ValueError("damping must be >= 0 [N/(m/s)]")
+        ba, sa, _ = kinematics.normalise_struts(
+            self.actuator_points, self.actuator_dirs,
+            names=("actuator_points", "actuator_dirs", "k"))
+        if ba.shape[1] != d:
+            raise ValueError(f"actuator_points must have {d} columns, got {ba.shape}")
+        p = as_array(self.sensor_points, "sensor_points", ndim=2)
+        if p.shape[1] != d:
+            raise ValueError(f"sensor_points must have {d} columns, got {p.shape}")
+        if len(self.input_names) != ba.shape[0]:
+            raise ValueError(f"input_names must have {ba.shape[0]} names, got "
+                             f"{len(self.input_names)}")
+        per_sensor = n if self.sensor_angular else d
+        if len(self.output_names) != p.shape[0] * per_sensor:
+            raise ValueError(f"output_names must have {p.shape[0] * per_sensor} names, "
+                             f"got {len(self.output_names)}")
+        if len(self.dof_names) != n or len(self.ground_names) != n:
+            raise ValueError(f"dof_names and ground_names must have {n} names")
+        for attr, val in [("mass_matrix", M), ("spring_points", b),
+                          ("spring_dirs", s), ("stiffness", k), ("damping", c),
+                          ("actuator_points", ba), ("actuator_dirs", sa),
+                          ("sensor_points", p)]:
+            val.setflags(write=False)
+            object.__setattr__(self, attr, val)
+        for attr in ("input_names", "output_names", "dof_names", "ground_names"):
+            object.__setattr__(self, attr, tuple(getattr(self, attr)))
+
+    # --- matrices -----------------------------------------------------
+    @property
+    def ndof(self) -> int:
+        """Number of degrees of freedom (3 or 6)."""
+        return self.mass_matrix.shape[0]
+
+    @property
+    def J_springs(self) -> np.ndarray:
+        """Jacobian of the elastic elements at {M}, shape (ns, ndof)."""
+        return kinematics.jacobian(self.spring_points, self.spring_dirs)
+
+    @property
+    def J_actuators(self) -> np.ndarray:
+        """Actuator Jacobian at {M}, shape (na, ndof): ``F = J^T tau``."""
+        return kinematics.jacobian(self.actuator_points, self.actuator_dirs)
+
+    @property
+    def J_sensors(self) -> np.ndarray:
+        """Sensor Jacobian at {M}, shape (noutputs, ndof): ``a = J Xdd``."""
+        P = kinematics.point_jacobian(self.sensor_points)
+        if not self.sensor_angular:
+            return P
+        n, d = self.ndof, self.sensor_points.shape[1]
+        rot = np.hstack([np.zeros((n - d, d)), np.eye(n - d)])
+        return np.vstack([np.vstack([P[i * d:(i + 1) * d], rot])
+                          for i in range(self.sensor_points.shape[0])])
+
+    @property
+    def K(self) -> np.ndarray:
+        """Stiffness matrix at {M}, shape (ndof, ndof) [N/m, N/rad, N m/rad]."""
+        Js = self.J_springs
+        return Js.T @ (self.stiffness[:, None] * Js)
+
+    @property
+    def C(self) -> np.ndarray:
+        """Damping matrix at {M}, shape (ndof, ndof)."""
+        Js = self.J_springs
+        return Js.T @ (self.damping[:, None] * Js)
+
+    @property
+    def M(self) -> np.ndarray:
+        """Mass matrix at {M}, shape (ndof, ndof)."""
+        return self.mass_matrix
+
+    def with_(self, **changes) -> "RigidBodyModel":
+        """Return a copy with some fields replaced (e.g. ``damping``)."""
+        return replace(self, **changes)
+
+    # --- dynamics -----------------------------------------------------
+    def statespace(self, disturbances: bool = False):
+        """The plant as a :class:`control.StateSpace` with named signals.
+
+        Parameters
+        ----------
+        disturbances : bool
+            If False: inputs are the actuator forces [N], outputs the sensor
+            accelerations [m/s^2]. If True: inputs are the ground
+            accelerations (``ground_names``) then the actuator forces;
+            outputs are the absolute accelerations of the centre of mass
+            (``dof_names``) then the sensors.
+
+        Returns
+        -------
+        control.StateSpace
+            ``2 * ndof`` states ``[X - W, Xd - Wd]``.
+        """
+        import control as ct
+
+        n = self.ndof
+        Minv = np.linalg.inv(self.M)
+        A = np.block([[np.zeros((n, n)), np.eye(n)],
+                      [-Minv @ self.K, -Minv @ self.C]])
+        Bt = np.vstack([np.zeros((n, len(self.input_names))),
+                        Minv @ self.J_actuators.T])
+        Cacc = np.hstack([-Minv @ self.K, -Minv @ self.C])   # absolute Xdd
+        Dacc = Minv @ self.J_actuators.T
+        P = self.J_sensors
+        states = [f"r{q}" for q in self.dof_names] + \
+                 [f"v{q}" for q in self.dof_names]
+        if not disturbances:
+            return ct.ss(A, Bt, P @ Cacc, P @ Dacc, inputs=list(self.input_names),
+                         outputs=list(self.output_names), states=states,
+                         name=self.name)
+        Bw = np.vstack([np.zeros((n, n)), -np.eye(n)])
+        B = np.hstack([Bw, Bt])
+        Cout = np.vstack([Cacc, P @ Cacc])
+        Dout = np.vstack([np.hstack([np.zeros((n, n)), Dacc]),
+                          np.hstack([np.zeros((P.shape[0], n)), P @ Dacc])])
+        return ct.ss(A, B, Cout, Dout,
+                     inputs=list(self.ground_names) + list(self.input_names),
+                     outputs=list(self.dof_names) + list(self.output_names),
+                     states=states, name=self.name + "_d")
+
+    def frequency_response(self, omega) -> np.ndarray:
+        """Actuator-to-sensor response from the second-order form.
+
+        ``G(jw) = -w^2 P (K + j w C - w^2 M)^{-1} J_a^T``, evaluated as one
+        batched solve; much cheaper than building a state-space model, for
+        parameter sweeps.
+
+        Parameters
+        ----------
+        omega : array_like, shape (N,)
+            Angular frequencies [rad/s], >= 0.
+
+        Returns
+        -------
+        ndarray, complex, shape (N, nsens*d, na)
+            Acceleration per force [m/s^2/N, rad/s^2/N].
+        """
+        w = as_frequencies(omega)
+        Z = (self.K[None] + 1j * w[:, None, None] * self.C[None]
+             - (w ** 2)[:, None, None] * self.M[None])
+        X = np.linalg.solve(Z, np.broadcast_to(self.J_actuators.T,
+                                                (w.size,) + self.J_actuators.T.shape))
+        return -(w ** 2)[:, None, None] * (self.J_sensors[None] @ X)
+
+
+# ----------------------------------------------------------------------
+# Gravimeter (report section 1)
+# ----------------------------------------------------------------------
+#: Parameters of the gravimeter (report section 1.2). Lengths [m], mass
+#: [kg], inertia [kg m^2], stiffness [N/m], damping [N/(m/s)], gravity [m/s^2].
+GRAVIMETER_PARAMETERS = {
+    "l": 1.0,     # length of the mass
+    "h": 1.7,     # height of the mass
+    "la": 0.5,    # horizontal position of the vertical struts (l/2)
+    "ha": 0.85,   # vertical position of the horizontal strut (h/2)
+    "m": 400.0,   # mass
+    "I": 115.0,   # inertia about the centre of mass
+    "k": 15e3,    # strut stiffness
+    "c": 20.0,    # strut damping
+    "deq": 0.2,   # strut rest length (no effect on the linear dynamics)
+    "g": 0.0,     # gravity (the report sets it to 0; no preload)
+}
+
+
+def gravimeter_parameters(**overrides) -> dict:
+    """Return the gravimeter parameters with some of them replaced.
+
+    Parameters
+    ----------
+    **overrides : float
+        Any key of :data:`GRAVIMETER_PARAMETERS`, e.g. ``c=500.0`` or
+        ``la=0.35``.
+
+    Returns
+    -------
+    dict
+        Validated parameters.
+
+    Raises
+    ------
+    TypeError
+        For an unknown parameter name or a non-numeric value.
+    ValueError
+        For a non-finite value, ``l, h, m, I, k, deq <= 0``, ``c < 0`` or
+        ``g != 0`` (gravity and preload are not modelled, as in the report).
+    """
+    unknown = sorted(set(overrides) - set(GRAVIMETER_PARAMETERS))
+    if unknown:
+        raise TypeError(f"unknown gravimeter parameter(s) {unknown}; known: "
+                        f"{sorted(GRAVIMETER_PARAMETERS)}")
+    p = dict(GRAVIMETER_PARAMETERS, **overrides)
+    for key in ("l", "h", "m", "I", "k", "deq"):
+        p[key] = as_positive(p[key], key)
+    p["c"] = as_nonnegative(p["c"], "c")
+    for key in ("la", "ha", "g"):
+        val = p[key]
+        if isinstance(val, bool) or not np.isscalar(val) or not np.isreal(val):
+            raise TypeError(f"{key} must be a real number, got {type(val).__name__}")
+        if not np.isfinite(val):
+            raise ValueError(f"{key} must be finite, got {val!r}")
+        p[key] = float(val)
+    if p["g"] != 0.0:
+        raise ValueError("g must be 0: gravity (and the preload it needs) is "
+                         "not modelled, as in the report")
+    return p
+
+
+def gravimeter_model(**overrides) -> RigidBodyModel:
+    """The gravimeter as a :class:`RigidBodyModel` (see :func:`gravimeter`)."""
+    p = gravimeter_parameters(**overrides)
+    l, h, la, ha = p["l"], p["h"], p["la"], p["ha"]
+    b = np.array([[-l / 2, -ha], [-la, -h / 2], [la, -h / 2]])
+    s = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 1.0]])
+    return RigidBodyModel(
+        mass_matrix=np.diag([p["m"], p["m"], p["I"]]),
+        spring_points=b, spring_dirs=s,
+        stiffness=np.full(3, p["k"]), damping=np.full(3, p["c"]),
+        actuator_points=b, actuator_dirs=s,
+        sensor_points=np.array([[-l / 2, -h / 2], [0.0, h / 2]]),
+        input_names=("F1", "F2", "F3"),
+        output_names=("Ax1", "Ay1", "Ax2", "Ay2"),
+        dof_names=("Ax", "Ay", "Arz"),
+        ground_names=("Dx", "Dy", "Rz"),
+        name="gravimeter",
+    )
+
+
+def gravimeter(disturbances: bool = False, **overrides):
+    """The report's gravimeter (section 1) as a state-space plant.
+
+    A brick ``l x h`` of mass ``m`` and inertia ``I`` on three struts
+    (spring ``k``, damper ``c`` and force actuator in parallel): strut 1
+    horizontal at height ``-ha``, struts 2 and 3 vertical at ``x = -la`` and
+    ``+la``. Accelerometer 1 at the bottom-left corner ``(-l/2, -h/2)``,
+    accelerometer 2 at the top centre ``(0, h/2)``; both measure absolute
+    acceleration in world axes.
+
+    Parameters
+    ----------
+    disturbances : bool
+        False: inputs ``F1 F2 F3`` [N], outputs ``Ax1 Ay1 Ax2 Ay2`` [m/s^2].
+        True: inputs ``Dx Dy Rz`` (ground accelerations [m/s^2, rad/s^2])
+        then ``F1 F2 F3``; outputs ``Ax Ay Arz`` (absolute acceleration of
+        the centre of mass) then ``Ax1 Ay1 Ax2 Ay2``.
+    **overrides : float
+        Any parameter of :data:`GRAVIMETER_PARAMETERS`, e.g. ``c=500.0``.
+
+    Returns
+    -------
+    control.StateSpace
+        6 states.
+
+    Raises
+    ------
+    TypeError, ValueError
+        See :func:`gravimeter_parameters`.
+
+    Examples
+    --------
+    >>> G = gravimeter()
+    >>> G.ninputs, G.noutputs, G.nstates
+    (3, 4, 6)
+    """
+    if not isinstance(disturbances, (bool, np.bool_)):
+        raise TypeError(f"disturbances must be a bool, got "
+                        f"{type(disturbances).__name__}")
+    return gravimeter_model(**overrides).statespace(disturbances=bool(disturbances))
+
+
+# ----------------------------------------------------------------------
+# Drone Stewart platform (report section 5)
+# ----------------------------------------------------------------------
+#: Parameters of the drone Stewart platform (report section 5.1). Positions
+#: [m] relative to the top platform's centre of mass, world axes.
+STEWART_PARAMETERS = {
+    "m": 0.2,                                   # top platform mass [kg]
+    "inertia": (6.6806e-5, 6.6805e-5, 1.30570e-4),  # [kg m^2]
+    "a": np.array([                             # bottom joints a_i
+        [-0.0079910952, -0.0308114774, -0.0151012925],
+        [0.0306789993, -0.0084852879, -0.0151012925],
+        [0.0306789993, 0.0084852749, -0.0151012925],
+        [-0.0079910952, 0.0308114644, -0.0151012925],
+        [-0.0226880337, 0.022326183, -0.0151012925],
+        [-0.0226880337, -0.022326196, -0.0151012925]]),
+    "b": np.array([                             # top joints b_i
+        [0.0095155113, -0.0308114773, -0.0024925693],
+        [0.0219256958, -0.0236464542, -0.0024925699],
+        [0.021925696, 0.0236464408, -0.0024925693],
+        [0.0095155113, 0.0308114645, -0.0024925693],
+        [-0.0314413372, 0.0071650167, -0.0024925699],
+        [-0.0314413371, -0.0071650296, -0.0024925699]]),
+    "kx": 500.0 / 3, "ky": 500.0 / 3, "kz": 1000.0 / 3,   # [N/m]
+    "cx": 0.025, "cy": 0.025, "cz": 0.025,               # [N/(m/s)]
+    "spring_radius": 0.035,                              # [m]
+    "spring_angles_deg": (60.0, -60.0, 180.0),
+    "spring_top_z": -5.872e-3,                           # [m]
+    "spring_bottom_z": -21.029e-3,                       # [m]
+}
+
+
+def stewart_model(**overrides) -> RigidBodyModel:
+    """The drone Stewart platform as a :class:`RigidBodyModel`.
+
+    The suspension is three 3-axis springs (rotations free): each is three
+    axial elements along the world axes at its top point, with ``kx, ky,
+    kz`` and ``cx, cy, cz``. The six actuators are pure forces along the
+    legs ``s_i = (b_i - a_i)/|b_i - a_i|``.
+
+    Parameters
+    ----------
+    **overrides
+        Any key of :data:`STEWART_PARAMETERS`.
+
+    Raises
+    ------
+    TypeError
+        For an unknown parameter name.
+    ValueError
+        For bad values (see :class:`RigidBodyModel`).
+    """
+    unknown = sorted(set(overrides) - set(STEWART_PARAMETERS))
+    if unknown:
+        raise TypeError(f"unknown Stewart platform parameter(s) {unknown}; "
+                        f"known: {sorted(STEWART_PARAMETERS)}")
+    p = dict(STEWART_PARAMETERS, **overrides)
+    m = as_positive(p["m"], "m")
+    inertia = as_array(p["inertia"], "inertia", shape=(3,))
+    if np.any(inertia <= 0):
+        raise ValueError("inertia must be positive [kg m^2]")
+    a = as_array(p["a"], "a", shape=(6, 3))
+    b = as_array(p["b"], "b", shape=(6, 3))
+    ang = np.deg2rad(as_array(p["spring_angles_deg"], "spring_angles_deg",
+                              ndim=1))
+    r = as_positive(p["spring_radius"], "spring_radius")
+    top = np.column_stack([r * np.cos(ang), r * np.sin(ang),
+                           np.full(ang.size, float(p["spring_top_z"]))])
+    pts = np.repeat(top, 3, axis=0)
+    dirs = np.tile(np.eye(3), (ang.size, 1))
+    kxyz = np.array([p["kx"], p["ky"], p["kz"]], dtype=float)
+    cxyz = np.array([p["cx"], p["cy"], p["cz"]], dtype=float)
+    return RigidBodyModel(
+        mass_matrix=np.diag([m, m, m, *inertia]),
+        spring_points=pts, spring_dirs=dirs,
+        stiffness=np.tile(kxyz, ang.size), damping=np.tile(cxyz, ang.size),
+        actuator_points=b, actuator_dirs=b - a,
+        sensor_points=np.zeros((1, 3)),
+        input_names=tuple(f"F{i}" for i in range(1, 7)),
+        output_names=("Ax", "Ay", "Az", "Arx", "Ary", "Arz"),
+        dof_names=("Ax", "Ay", "Az", "Arx", "Ary", "Arz"),
+        ground_names=("Dwx", "Dwy", "Dwz", "Rwx", "Rwy", "Rwz"),
+        name="stewart",
+        sensor_angular=True,
+    )
+
+
+def stewart_platform(disturbances: bool = False, **overrides):
+    """The report's drone Stewart platform (section 5) as a state-space plant.
+
+    Parameters
+    ----------
+    disturbances : bool
+        False: inputs ``F1..F6`` [N], outputs ``Ax Ay Az Arx Ary Arz``
+        (6-axis inertial unit at the top's centre of mass [m/s^2, rad/s^2]).
+        True: inputs ``Dwx Dwy Dwz Rwx Rwy Rwz`` (ground accelerations,
+        rotations about the top's centre of mass) then ``F1..F6``.
+        The sensor is at the centre of mass, so the outputs are the same.
+    **overrides
+        See :func:`stewart_model`.
+
+    Returns
+    -------
+    control.StateSpace
+        12 states (the report's Simscape linearisation has 24: it adds the
+        states of the input filters of the motion-driven bottom platform).
+    """
+    if not isinstance(disturbances, (bool, np.bool_)):
+        raise TypeError(f"disturbances must be a bool, got "
+                        f"{type(disturbances).__name__}")
+    G = stewart_model(**overrides).statespace(disturbances=bool(disturbances))
+    if disturbances:
+        # sensor outputs duplicate the centre-of-mass outputs: keep one set
+        G = G[list(range(6)), :]
+        G.output_labels = ["Ax", "Ay", "Az", "Arx", "Ary", "Arz"]
+    return G
+
+
+def stewart_jacobian(**overrides) -> np.ndarray:
+    """Jacobian of the Stewart platform's legs at the top's centre of mass.
+
+    Returns
+    -------
+    ndarray, shape (6, 6)
+        Rows are legs, ``[s_i, b_i x s_i]``; ``F = J^T tau``.
+    """
+    return stewart_model(**overrides).J_actuators

@@ -1,0 +1,366 @@
+"""Figures of the book: compute first, then draw.
+
+Every function takes data (frequency responses ``(N, p, m)``, frequencies)
+or systems, accepts ``ax=None`` (or ``fig=None`` for multi-axes figures),
+never calls ``plt.show()`` and returns the :class:`matplotlib.figure.Figure`.
+Axis labels carry units, from :data:`LABELS`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._freqresp import freqresp
+from ._validate import as_array, as_frequencies
+
+__all__ = [
+    "LABELS",
+    "hz",
+    "bode_matrix",
+    "diag_offdiag",
+    "gershgorin",
+    "rga_elements",
+    "rga_number",
+    "loop_gains",
+    "transmissibility",
+    "style",
+]
+
+#: Axis labels with units.
+LABELS = {
+    "freq": "Frequency [Hz]",
+    "acc_force": r"Amplitude [m/s$^2$/N]",
+    "amp": "Amplitude",
+    "phase": "Phase [deg]",
+    "gershgorin": "Gershgorin radius [-]",
+    "rga": "RGA element magnitude [-]",
+    "rga_number": "RGA-number [-]",
+    "loop": "Loop gain magnitude [-]",
+    "transmissibility": "Transmissibility [-]",
+    "x": "x [m]",
+    "y": "y [m]",
+    "z": "z [m]",
+}
+
+
+def style():
+    """Apply the book's matplotlib style (a context-free rcParams update)."""
+    import matplotlib as mpl
+
+    mpl.rcParams.update({
+        "figure.dpi": 100, "savefig.dpi": 120, "figure.figsize": (7, 4.2),
+        "axes.grid": True, "grid.alpha": 0.35, "grid.which": "both",
+        "axes.spines.top": False, "axes.spines.right": False,
+        "legend.fontsize": 8, "legend.framealpha": 0.85,
+        "font.size": 9, "lines.linewidth": 1.3,
+    })
+
+
+def hz(omega):
+    """Angular frequency [rad/s] to frequency [Hz]."""
+    return np.asarray(omega) / (2 * np.pi)
+
+
+def _fig_ax(ax, figsize=None):
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=figsize)
+    else:
+        fig = ax.figure
+    return fig, ax
+
+
+def _as_response(H, name="H"):
+    return as_array(H, name, ndim=3, allow_complex=True)
+
+
+def _check_n(f, H):
+    f = as_frequencies(f, "f")
+    if f.shape[0] != H.shape[0]:
+        raise ValueError(f"f has {f.shape[0]} frequencies but the response has "
+                         f"{H.shape[0]}")
+    return f
+
+
+def bode_matrix(G, f, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
+                inputs=None, outputs=None):
+    """Magnitude (and phase) of every element of a MIMO plant, one axis each.
+
+    Parameters
+    ----------
+    G : control.StateSpace or ndarray, shape (N, p, m)
+        System or its frequency response.
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    phase : bool
+        Add a phase row under each magnitude row.
+    inputs, outputs : list of str, optional
+        Signal names for the titles (default: the system's names).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    f = as_frequencies(f, "f")
+    if hasattr(G, "A"):
+        inputs = inputs or list(G.input_labels)
+        outputs = outputs or list(G.output_labels)
+        H = freqresp(G, 2 * np.pi * f)
+    else:
+        H = _as_response(G, "G")
+    _check_n(f, H)
+    N, p, m = H.shape
+    inputs = inputs or [f"u{j + 1}" for j in range(m)]
+    outputs = outputs or [f"y{i + 1}" for i in range(p)]
+    rows = 2 * p if phase else p
+    if fig is None:
+        fig = plt.figure(figsize=(2.2 * m + 1, 1.6 * rows + 0.8))
+    axes = fig.subplots(rows, m, sharex=True, squeeze=False)
+    mag = np.abs(H)
+    lo, hi = mag[mag > 0].min() if np.any(mag > 0) else 1e-12, mag.max()
+    for i in range(p):
+        for j in range(m):
+            r = 2 * i if phase else i
+            ax = axes[r, j]
+            ax.loglog(f, mag[:, i, j], color="C0" if i == j else "C1")
+            ax.set_ylim(lo / 2, hi * 2)
+            if r == 0:
+                ax.set_title(f"from {inputs[j]}", fontsize=8)
+            if j == 0:
+                ax.set_ylabel(f"{outputs[i]}\n" + ("|G|" if phase else ylabel),
+                              fontsize=7)
+            if phase:
+                axp = axes[r + 1, j]
+                axp.semilogx(f, np.degrees(np.angle(H[:, i, j])), color="C2")
+                axp.set_ylim(-200, 200)
+                axp.set_yticks([-180, 0, 180])
+                if j == 0:
+                    axp.set_ylabel(LABELS["phase"], fontsize=7)
+    for j in range(m):
+        axes[-1, j].set_xlabel(LABELS["freq"])
+    fig.tight_layout()
+    return fig
+
+
+def diag_offdiag(H, f, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
+                 title=None, diag_colors=None, ylim=None, legend=True):
+    """Diagonal elements (coloured) against all off-diagonal ones (grey).
+
+    Parameters
+    ----------
+    H : ndarray, complex, shape (N, n, n) or control.StateSpace
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    labels : list of str, optional
+        Names of the diagonal elements, e.g. ``["$G_x(1,1)$", ...]``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    f = as_frequencies(f, "f")
+    if hasattr(H, "A"):
+        H = freqresp(H, 2 * np.pi * f)
+    H = _as_response(H)
+    _check_n(f, H)
+    fig, ax = _fig_ax(ax)
+    N, p, m = H.shape
+    n = min(p, m)
+    first = True
+    for i in range(p):
+        for j in range(m):
+            if i != j:
+                ax.loglog(f, np.abs(H[:, i, j]), color=(0.5, 0.5, 0.5),
+                          alpha=0.35, lw=0.9,
+                          label="off-diagonal terms" if first else None)
+                first = False
+    for i in range(n):
+        lab = labels[i] if labels else f"$G({i + 1},{i + 1})$"
+        kw = {"color": diag_colors[i]} if diag_colors else {}
+        ax.loglog(f, np.abs(H[:, i, i]), label=lab, **kw)
+    ax.set_xlabel(LABELS["freq"])
+    ax.set_ylabel(ylabel)
+    ax.set_xlim(f[0], f[-1])
+    if ylim:
+        ax.set_ylim(*ylim)
+    if title:
+        ax.set_title(title)
+    if legend:
+        ax.legend(loc="best", ncol=2)
+    return fig
+
+
+def gershgorin(f, radii, *, ax=None, ylim=(1e-4, 1e2)):
+    """Gershgorin radii of several plants over frequency.
+
+    Parameters
+    ----------
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    radii : dict of str -> ndarray, shape (N, n)
+        Radii of each plant (e.g. ``{"Coupled": ..., "SVD": ..., "Jacobian":
+        ...}``), from :func:`decoupling.metrics.gershgorin_radii`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    f = as_frequencies(f, "f")
+    fig, ax = _fig_ax(ax)
+    for k, (name, r) in enumerate(radii.items()):
+        r = as_array(r, f"radii[{name!r}]", ndim=2)
+        if r.shape[0] != f.size:
+            raise ValueError(f"radii[{name!r}] must have {f.size} rows, got {r.shape}")
+        for i in range(r.shape[1]):
+            ax.loglog(f, r[:, i], color=f"C{k}", alpha=0.8,
+                      label=name if i == 0 else None)
+    ax.axhline(1.0, color="k", ls="--", lw=0.8, label="radius = 1")
+    ax.set_xlabel(LABELS["freq"])
+    ax.set_ylabel(LABELS["gershgorin"])
+    ax.set_xlim(f[0], f[-1])
+    ax.set_ylim(*ylim)
+    ax.legend(loc="best")
+    return fig
+
+
+def rga_elements(f, plants, *, fig=None, ylim=(1e-5, 1e1)):
+    """Magnitude of the RGA elements, one panel per plant.
+
+    Parameters
+    ----------
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    plants : dict of str -> ndarray, shape (N, n, n)
+        RGA of each plant (from :func:`decoupling.metrics.rga`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    f = as_frequencies(f, "f")
+    if fig is None:
+        fig = plt.figure(figsize=(4 * len(plants), 3.6))
+    axes = fig.subplots(1, len(plants), sharey=True, squeeze=False)[0]
+    for ax, (name, L) in zip(axes, plants.items()):
+        L = np.abs(_as_response(L, f"plants[{name!r}]"))
+        n = L.shape[1]
+        first = True
+        for i in range(n):
+            for j in range(n):
+                if i != j:
+                    ax.loglog(f, L[:, i, j], color="0.5", alpha=0.4, lw=0.9,
+                              label="off-diagonal" if first else None)
+                    first = False
+        for i in range(n):
+            ax.loglog(f, L[:, i, i], label=f"$\\Lambda_{{{i + 1}{i + 1}}}$")
+        ax.set_title(name)
+        ax.set_xlabel(LABELS["freq"])
+        ax.set_xlim(f[0], f[-1])
+        ax.set_ylim(*ylim)
+        ax.legend(loc="lower left", ncol=2)
+    axes[0].set_ylabel(LABELS["rga"])
+    fig.tight_layout()
+    return fig
+
+
+def rga_number(f, numbers, *, ax=None):
+    """RGA-number of several plants over frequency.
+
+    Parameters
+    ----------
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    numbers : dict of str -> ndarray, shape (N,)
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    f = as_frequencies(f, "f")
+    fig, ax = _fig_ax(ax)
+    for name, r in numbers.items():
+        ax.loglog(f, as_array(r, f"numbers[{name!r}]", shape=(f.size,)), label=name)
+    ax.set_xlabel(LABELS["freq"])
+    ax.set_ylabel(LABELS["rga_number"])
+    ax.set_xlim(f[0], f[-1])
+    ax.legend(loc="best")
+    return fig
+
+
+def loop_gains(f, gains, *, ax=None, fc=None):
+    """Diagonal elements of loop gains (magnitude), with the crossover.
+
+    Parameters
+    ----------
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    gains : dict of str -> ndarray, shape (N, n, n)
+        Loop-gain frequency responses; only the diagonal is drawn.
+    fc : float, optional
+        Crossover frequency [Hz] to mark.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    f = as_frequencies(f, "f")
+    fig, ax = _fig_ax(ax)
+    styles = ["-", "--", ":", "-."]
+    for k, (name, L) in enumerate(gains.items()):
+        L = _as_response(L, f"gains[{name!r}]")
+        for i in range(L.shape[1]):
+            ax.loglog(f, np.abs(L[:, i, i]), color=f"C{i}", ls=styles[k % 4],
+                      label=f"{name} $L_{{{i + 1}{i + 1}}}$")
+    ax.axhline(1.0, color="k", lw=0.8)
+    if fc:
+        ax.axvline(fc, color="k", ls="--", lw=0.8)
+    ax.set_xlabel(LABELS["freq"])
+    ax.set_ylabel(LABELS["loop"])
+    ax.set_xlim(f[0], f[-1])
+    ax.legend(loc="best", ncol=2)
+    return fig
+
+
+def transmissibility(f, responses, *, channels, labels=None, fig=None,
+                     ylim=(1e-4, 1e2)):
+    """Transmissibility (absolute payload motion / ground motion) panels.
+
+    Parameters
+    ----------
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    responses : dict of str -> ndarray, shape (N, p, m)
+        Frequency responses from ground accelerations to absolute payload
+        accelerations (dimensionless), e.g. open loop and closed loops.
+    channels : list of (int, int)
+        ``(output, input)`` pairs to draw, one panel each.
+    labels : list of str, optional
+        Panel titles.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    f = as_frequencies(f, "f")
+    if fig is None:
+        fig = plt.figure(figsize=(3.3 * len(channels), 3.4))
+    axes = fig.subplots(1, len(channels), sharey=True, squeeze=False)[0]
+    for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
+        for k, (name, H) in enumerate(responses.items()):
+            H = _as_response(H, f"responses[{name!r}]")
+            ax.loglog(f, np.abs(H[:, i, j]), color=f"C{k}", label=name)
+        ax.set_xlabel(LABELS["freq"])
+        ax.set_xlim(f[0], f[-1])
+        ax.set_ylim(*ylim)
+        if labels:
+            ax.set_title(labels[a])
+    axes[0].set_ylabel(LABELS["transmissibility"])
+    axes[0].legend(loc="lower left")
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,129 @@
+"""Side-by-side comparison of the report's printed numbers with ours.
+
+The book prints every table of the report next to its recomputed value.
+These helpers turn matrices into Markdown (for myst-nb ``glue`` and a
+``{glue:md}`` inside a ``{table}`` directive) and state the agreement.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ._validate import as_array
+
+__all__ = ["fmt_number", "matrix_markdown", "compare", "comparison_markdown",
+           "Agreement"]
+
+
+def fmt_number(x, sig: int = 3) -> str:
+    """Format a number with ``sig`` significant digits (``0`` stays ``0``)."""
+    if isinstance(x, complex) or np.iscomplexobj(x):
+        x = complex(x)
+        if abs(x.imag) > 0:
+            return f"{fmt_number(x.real, sig)}{'+' if x.imag >= 0 else '-'}" \
+                   f"{fmt_number(abs(x.imag), sig)}j"
+        x = x.real
+    x = float(x)
+    if x == 0:
+        return "0"
+    return f"{x:.{sig}g}"
+
+
+def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None) -> str:
+    """A matrix as a Markdown table.
+
+    Parameters
+    ----------
+    A : array_like, shape (p, m)
+    sig : int
+        Significant digits.
+    row_names, col_names : list of str, optional
+
+    Returns
+    -------
+    str
+    """
+    A = np.atleast_2d(as_array(A, "A", ndim=(1, 2), allow_complex=True))
+    p, m = A.shape
+    cols = col_names or [f"{j + 1}" for j in range(m)]
+    head = ("| |" if row_names else "|") + "|".join(f" {c} " for c in cols) + "|"
+    sep = ("|---|" if row_names else "|") + "|".join("---:" for _ in cols) + "|"
+    lines = [head, sep]
+    for i in range(p):
+        cells = "|".join(f" {fmt_number(v, sig)} " for v in A[i])
+        lines.append((f"| **{row_names[i]}** |" if row_names else "|") + cells + "|")
+    return "\n".join(lines) + "\n"
+
+
+class Agreement(dict):
+    """Result of :func:`compare`: a dict with a readable ``str``."""
+
+    def __str__(self):
+        return self["text"]
+
+
+def compare(computed, reported, *, decimals=None, sig=None, up_to_column_signs=False):
+    """Compare a recomputed matrix with the report's printed one.
+
+    Parameters
+    ----------
+    computed : array_like, shape (p, m)
+        Our value, full precision.
+    reported : array_like, shape (p, m)
+        The report's printed value.
+    decimals : int, optional
+        Printed precision as a number of decimals: agreement means
+        ``|computed - reported| <= 0.5 * 10**-decimals`` (rounding).
+    sig : int, optional
+        Printed precision as significant digits (per entry).
+    up_to_column_signs : bool
+        Flip each column of ``computed`` to best match ``reported`` first
+        (singular vectors are defined up to a sign).
+
+    Returns
+    -------
+    Agreement
+        Keys ``ok`` (bool), ``max_error`` (float), ``flipped`` (list of
+        0-based columns flipped), ``computed`` (possibly flipped), ``text``.
+    """
+    C = np.array(as_array(computed, "computed", ndim=2), dtype=float)
+    R = as_array(reported, "reported", ndim=2)
+    if C.shape != R.shape:
+        raise ValueError(f"computed has shape {C.shape} but reported has {R.shape}")
+    flipped = []
+    if up_to_column_signs:
+        for j in range(C.shape[1]):
+            if np.abs(-C[:, j] - R[:, j]).sum() < np.abs(C[:, j] - R[:, j]).sum():
+                C[:, j] *= -1
+                flipped.append(j)
+    err = np.abs(C - R)
+    if decimals is not None:
+        tol = 0.5 * 10.0 ** (-decimals) * (1 + 1e-9)
+        ok = bool(np.all(err <= tol))
+        how = f"to the printed {decimals} decimals"
+    elif sig is not None:
+        scale = np.where(R == 0, 1.0, 10.0 ** (np.floor(np.log10(np.abs(np.where(R == 0, 1, R)))) - sig + 1))
+        ok = bool(np.all(err <= 0.5 * scale * (1 + 1e-9)))
+        how = f"to the printed {sig} significant digits"
+    else:
+        raise ValueError("give decimals or sig")
+    text = ("agrees " if ok else "does NOT agree ") + how
+    text += f" (largest difference {err.max():.2g})"
+    if flipped:
+        text += ", after flipping the sign of column(s) " + \
+                ", ".join(str(j + 1) for j in flipped)
+    return Agreement(ok=ok, max_error=float(err.max()), flipped=flipped,
+                     computed=C, text=text)
+
+
+def comparison_markdown(computed, reported, *, sig=3, **kw) -> str:
+    """Two Markdown tables (report | this book) and the agreement sentence.
+
+    Returns
+    -------
+    str
+        Markdown with the report's table, ours, and :func:`compare`'s text.
+    """
+    res = compare(computed, reported, **kw)
+    return ("**Report**\n\n" + matrix_markdown(reported, sig=sig) +
+            "\n**This book**\n\n" + matrix_markdown(res["computed"], sig=sig) +
+            f"\n*The recomputed matrix {res['text']}.*\n")

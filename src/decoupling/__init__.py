@@ -7,12 +7,16 @@ kinematics  strut Jacobians, stiffness matrices, frames of diagonal stiffness
 decouple    Jacobian and SVD decoupling, real approximation
 metrics     Gershgorin radii, RGA, RGA-number (vectorised over frequency)
 design      diagonal controllers and closed loops
+analytic    sympy derivations of the gravimeter (report section 2)
 plots       figures of the book
+schematics  model drawings and control block diagrams, drawn from code
+report      the report's printed numbers beside the recomputed ones
 freqresp    fast frequency responses ``(N, p, m)``
 """
-from . import decouple, design, kinematics, metrics, plants
+from . import (analytic, decouple, design, kinematics, metrics, plants, plots,
+               report, schematics)
 from ._freqresp import evalfr, freqresp
 
-__all__ = ["plants", "kinematics", "decouple", "metrics", "design",
-           "freqresp", "evalfr"]
+__all__ = ["plants", "kinematics", "decouple", "metrics", "design", "analytic",
+           "plots", "schematics", "report", "freqresp", "evalfr"]
 __version__ = "0.1.0"

@@ -1,0 +1,217 @@
+"""Identities of the core package: metrics, decoupling, design, closed loops."""
+import control as ct
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from decoupling import decouple, design, freqresp, metrics, plants
+
+
+@pytest.fixture(scope="module")
+def rng():
+    return np.random.default_rng(1234)
+
+
+def random_complex(rng, shape):
+    return rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+
+
+# ---------------------------------------------------------------- metrics
+def test_rga_rows_and_columns_sum_to_one(rng):
+    H = random_complex(rng, (50, 4, 4))
+    L = metrics.rga(H)
+    assert L.shape == (50, 4, 4)
+    assert_allclose(L.sum(axis=-1), 1.0, atol=1e-10)
+    assert_allclose(L.sum(axis=-2), 1.0, atol=1e-10)
+
+
+def test_rga_is_invariant_to_input_and_output_scaling(rng):
+    H = random_complex(rng, (4, 4))
+    D1 = np.diag(rng.uniform(0.1, 10, 4))
+    D2 = np.diag(rng.uniform(0.1, 10, 4))
+    assert_allclose(metrics.rga(D1 @ H @ D2), metrics.rga(H), atol=1e-10)
+
+
+def test_rga_of_permuted_diagonal_is_the_permutation():
+    P = np.array([[0.0, 2.0, 0.0], [0.0, 0.0, -3.0], [5.0, 0.0, 0.0]])
+    assert_allclose(metrics.rga(P), np.abs(np.sign(P)))
+    assert metrics.rga_number(P) == pytest.approx(6.0)
+
+
+def test_rga_number_of_diagonal_is_zero_and_known_2x2():
+    assert metrics.rga_number(np.diag([1.0, -2.0, 3j])) == pytest.approx(0.0)
+    # 2x2: lambda_11 = 1 / (1 - g12 g21 / (g11 g22))
+    H = np.array([[1.0, 0.5], [0.4, 2.0]])
+    lam = 1.0 / (1.0 - 0.5 * 0.4 / (1.0 * 2.0))
+    assert_allclose(metrics.rga(H), [[lam, 1 - lam], [1 - lam, lam]])
+    assert metrics.rga_number(H) == pytest.approx(4 * abs(1 - lam))
+
+
+def test_gershgorin_radii_known_values():
+    H = np.array([[2.0, -1.0, 1.0], [0.0, 4.0, 0.0], [3j, 0.0, -1.0]])
+    assert_allclose(metrics.gershgorin_radii(H), [1.0, 0.0, 3.0])
+    stack = np.stack([H, 2 * H])
+    assert metrics.gershgorin_radii(stack).shape == (2, 3)
+
+
+@pytest.mark.parametrize("bad, exc", [
+    (np.ones((3, 4)), ValueError),
+    (np.array([[1.0, np.nan], [0.0, 1.0]]), ValueError),
+    (np.array([[1.0, 2.0], [2.0, 4.0]]), ValueError),     # singular
+    ("abc", TypeError),
+])
+def test_rga_bad_input(bad, exc):
+    with pytest.raises(exc, match="H"):
+        metrics.rga(bad)
+
+
+def test_gershgorin_zero_diagonal_names_index():
+    H = np.stack([np.eye(2), np.array([[0.0, 1.0], [1.0, 1.0]])])
+    with pytest.raises(ValueError, match=r"index \(1, 0\)"):
+        metrics.gershgorin_radii(H)
+
+
+# --------------------------------------------------------------- decouple
+def test_real_approximation_of_real_matrix_is_itself(rng):
+    R = rng.standard_normal((4, 3))
+    assert_allclose(decouple.real_approximation(R), R, atol=1e-12)
+
+
+def test_real_approximation_undoes_output_phase_rotations(rng):
+    # rows rotated by arbitrary phases: the aligned real matrix has the
+    # same magnitudes (up to the sign of each row)
+    R = rng.standard_normal((4, 3))
+    phases = np.exp(1j * rng.uniform(-0.4, 0.4, 4))
+    X = decouple.real_approximation(phases[:, None] * R)
+    assert_allclose(np.abs(X), np.abs(R), rtol=1e-9)
+
+
+def test_real_approximation_rejects_wide_and_rank_deficient():
+    with pytest.raises(ValueError, match="rows"):
+        decouple.real_approximation(np.ones((2, 3)))
+    with pytest.raises(ValueError, match="singular"):
+        decouple.real_approximation(np.ones((3, 2)))
+
+
+def test_svd_decoupling_convention_and_reconstruction():
+    G = plants.gravimeter()
+    U, S, V = decouple.svd_decoupling(G, 2 * np.pi * 10)
+    H1 = decouple.real_approximation(freqresp(G, 2 * np.pi * 10)[0])
+    assert_allclose(U[:, :3] @ np.diag(S) @ V.T, H1, atol=1e-12)
+    assert_allclose(U.T @ U, np.eye(4), atol=1e-12)
+    assert_allclose(V.T @ V, np.eye(3), atol=1e-12)
+    for col in V.T:
+        assert col[np.argmax(np.abs(col))] > 0
+    assert np.all(np.diff(S) <= 0)
+
+
+def test_svd_decoupled_plant_is_diagonal_at_wc_for_real_plant():
+    # a plant whose response is real at all frequencies (static gain): the
+    # SVD plant is exactly diagonal with the singular values on it
+    rng = np.random.default_rng(7)
+    Dm = rng.standard_normal((4, 3))
+    G = ct.ss(np.array([[-1.0]]), np.zeros((1, 3)), np.zeros((4, 1)), Dm)
+    U, S, V = decouple.svd_decoupling(G, 1.0)
+    Gs = decouple.svd_decoupled_plant(G, U, V)
+    assert_allclose(freqresp(Gs, 1.0)[0], np.diag(S), atol=1e-12)
+
+
+def test_jacobian_plant_feedthrough_is_inverse_mass_matrix():
+    # an accelerometer plant's instantaneous response to a force at the CoM
+    # is M^-1: Gx.D = M^-1 exactly
+    model = plants.gravimeter_model()
+    Gx = decouple.jacobian_decoupled_plant(plants.gravimeter(), model.J_sensors,
+                                           model.J_actuators)
+    assert_allclose(Gx.D, np.linalg.inv(model.M), atol=1e-15)
+
+
+# ----------------------------------------------------------------- design
+def test_diagonal_controller_unit_loop_gain_at_wc():
+    model = plants.gravimeter_model()
+    Gx = decouple.jacobian_decoupled_plant(plants.gravimeter(), model.J_sensors,
+                                           model.J_actuators,
+                                           inputs=["Fx", "Fy", "Mz"],
+                                           outputs=["Dx", "Dy", "Rz"])
+    wc, w0 = 2 * np.pi * 10, 2 * np.pi * 0.1
+    K = design.diagonal_controller(Gx, wc, w0)
+    assert K.input_labels == ["Dx", "Dy", "Rz"]
+    assert K.output_labels == ["Fx", "Fy", "Mz"]
+    L = freqresp(design.loop_gain(Gx, K), wc)[0]
+    assert_allclose(np.abs(np.diag(L)), 1.0, rtol=1e-12)
+    # a first-order low pass: pole at -w0, diagonal
+    assert_allclose(np.linalg.eigvals(K.A), -w0)
+    Kw = freqresp(K, [0.0, w0])
+    assert_allclose(np.abs(np.diag(Kw[1])) / np.abs(np.diag(Kw[0])),
+                    1 / np.sqrt(2), rtol=1e-12)
+    assert np.all(Kw[:, ~np.eye(3, dtype=bool)] == 0)
+
+
+def test_close_loop_equals_lower_lft_formula():
+    Gd = plants.gravimeter(disturbances=True)
+    model = plants.gravimeter_model()
+    Gx = decouple.jacobian_decoupled_plant(plants.gravimeter(), model.J_sensors,
+                                           model.J_actuators)
+    K = design.jacobian_controller(
+        design.diagonal_controller(Gx, 2 * np.pi * 10, 2 * np.pi * 0.1),
+        model.J_sensors, model.J_actuators,
+        inputs=["Ax1", "Ay1", "Ax2", "Ay2"], outputs=["F1", "F2", "F3"])
+    CL = design.close_loop(Gd, K)
+    assert CL.input_labels == ["Dx", "Dy", "Rz"]
+    assert CL.output_labels == ["Ax", "Ay", "Arz"]
+    w = 2 * np.pi * np.array([0.3, 3.0, 30.0])
+    P, Kw, T = freqresp(Gd, w), freqresp(K, w), freqresp(CL, w)
+    for k in range(w.size):
+        P11, P12 = P[k, :3, :3], P[k, :3, 3:]
+        P21, P22 = P[k, 3:, :3], P[k, 3:, 3:]
+        # u = -K y:  T = P11 - P12 K (I + P22 K)^-1 P21
+        ref = P11 - P12 @ Kw[k] @ np.linalg.solve(np.eye(4) + P22 @ Kw[k], P21)
+        assert_allclose(T[k], ref, rtol=1e-9, atol=1e-12)
+
+
+def test_close_loop_checks_names():
+    Gd = plants.gravimeter(disturbances=True)
+    K = ct.ss([[-1.0]], [[1.0, 0, 0, 0]], [[1.0], [0], [0]], np.zeros((3, 4)),
+              inputs=["a", "b", "c", "d"], outputs=["F1", "F2", "F3"])
+    with pytest.raises(ValueError, match="inputs"):
+        design.close_loop(Gd, K)
+
+
+@pytest.mark.parametrize("kw, exc, word", [
+    ({"m": -1.0}, ValueError, "m"),
+    ({"I": 0.0}, ValueError, "I"),
+    ({"k": float("nan")}, ValueError, "k"),
+    ({"c": -5.0}, ValueError, "c"),
+    ({"mass": 3.0}, TypeError, "mass"),
+    ({"la": "0.5"}, TypeError, "la"),
+    ({"g": 9.81}, ValueError, "g"),
+])
+def test_gravimeter_bad_parameters(kw, exc, word):
+    with pytest.raises(exc, match=word):
+        plants.gravimeter(**kw)
+
+
+@pytest.mark.parametrize("omega, exc", [
+    ([-1.0, 2.0], ValueError), ([1j], TypeError), ([], ValueError),
+    ([np.nan], ValueError), ([[1.0, 2.0]], ValueError),
+])
+def test_freqresp_bad_frequencies(omega, exc):
+    with pytest.raises(exc, match="omega"):
+        freqresp(plants.gravimeter(), omega)
+
+
+def test_diagonal_controller_rejects_non_square_and_bad_frequencies():
+    G = plants.gravimeter()
+    with pytest.raises(ValueError, match="square"):
+        design.diagonal_controller(G, 1.0, 1.0)
+    Gx = G[:3, :]
+    with pytest.raises(ValueError, match="wc"):
+        design.diagonal_controller(Gx, -1.0, 1.0)
+    with pytest.raises(TypeError, match="w0"):
+        design.diagonal_controller(Gx, 1.0, "1")
+
+
+def test_model_second_order_response_equals_state_space():
+    model = plants.gravimeter_model(la=0.3, c=100.0)
+    w = 2 * np.pi * np.logspace(-1, 2, 40)
+    assert_allclose(model.frequency_response(w),
+                    freqresp(model.statespace(), w), rtol=1e-10, atol=1e-14)

@@ -48,7 +48,7 @@ def style():
 
     mpl.rcParams.update({
         "figure.dpi": 100, "savefig.dpi": 120, "figure.figsize": (7, 4.2),
-        "axes.grid": True, "grid.alpha": 0.35, "grid.which": "both",
+        "axes.grid": True, "grid.alpha": 0.35, "axes.grid.which": "both",
         "axes.spines.top": False, "axes.spines.right": False,
         "legend.fontsize": 8, "legend.framealpha": 0.85,
         "font.size": 9, "lines.linewidth": 1.3,

@@ -1,5 +1,908 @@
-"""Schematics drawn from code with the models' own parameters: the
-gravimeter and its struts, and the control block diagrams."""
+"""Schematics drawn from code: control block diagrams and model drawings.
+
+Two families of drawings, both returning a :class:`matplotlib.figure.Figure`
+and accepting ``ax=None``, never calling ``plt.show()``:
+
+* **Block diagrams** (:func:`block_diagram`, with the shortcuts
+  :func:`chain_diagram` for a decoupled plant such as the report's Figs 1.5,
+  1.7, 5.6, 5.7 and :func:`feedback_diagram` for a decentralised loop such as
+  Figs 1.14, 1.15, 5.12, 5.13). Labels are strings that may hold matplotlib
+  mathtext (``r"$J_\\tau^{-T}$"``).
+* **Model drawings** of the gravimeter (:func:`gravimeter`, Figs 1.1, 1.20,
+  1.22, 1.24), of one strut (:func:`strut`, Fig 1.2) and of a plant as a
+  named-signal block (:func:`plant_block`, Fig 1.3). They are drawn from the
+  model's own parameters (:func:`decoupling.plants.gravimeter_model`), so
+  they change when the parameters change (``la=0.35``, ``ha=0``...).
+
+Block-diagram data model
+------------------------
+``blocks`` is a sequence of dicts, one per element:
+
+``name`` (str, unique), ``xy`` (centre, diagram units), ``label`` (str,
+optional), ``kind`` (``"block"`` rectangle, default; ``"sum"`` summing
+junction; ``"node"`` an invisible terminal for an external input or output;
+``"branch"`` a take-off point drawn as a dot), ``size`` (``(w, h)`` of a
+block, default ``(1.0, 0.7)``; radius of a sum, default 0.15).
+
+``wires`` is a sequence of dicts, one arrow each: ``src`` and ``dst``
+(block names or ``(x, y)`` points), ``label`` (text along the wire,
+optional), ``via`` (list of ``(x, y)`` corner points for orthogonal
+routing), ``sign`` (``"+"`` or ``"-"`` drawn at a summing junction's entry),
+``label_at`` (index of the segment that carries the label, default: the
+longest), ``label_side`` (``"above"``/``"below"``/``"left"``/``"right"``).
+
+``groups`` is a sequence of dicts drawing a dashed frame around some blocks:
+``members`` (names), ``label``, ``pad`` (default 0.25), ``label_loc``
+(``"top"`` or ``"bottom"``).
+
+A wire leaves and enters rectangles on the side facing its neighbouring
+point; if that point lies level with (or straight above) the block, the wire
+keeps its height (or abscissa), so several parallel wires can enter one tall
+block (see :func:`plant_block`).
+"""
 from __future__ import annotations
 
-__all__: list = []
+import numbers
+
+import numpy as np
+
+from ._validate import as_positive
+
+__all__ = [
+    "block_diagram",
+    "chain_diagram",
+    "feedback_diagram",
+    "plant_block",
+    "gravimeter",
+    "strut",
+]
+
+_BLOCK_SIZE = (1.0, 0.7)
+_SUM_RADIUS = 0.15
+_KINDS = ("block", "sum", "node", "branch")
+
+
+# ----------------------------------------------------------------------
+# validation helpers
+# ----------------------------------------------------------------------
+def _point(p, name):
+    try:
+        arr = np.asarray(p, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a pair of numbers (x, y), got "
+                        f"{type(p).__name__}") from None
+    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be a finite pair (x, y), got {p!r}")
+    return arr
+
+
+def _check_blocks(blocks):
+    if isinstance(blocks, dict) or isinstance(blocks, str):
+        raise TypeError("blocks must be a sequence of dicts, got "
+                        f"{type(blocks).__name__}")
+    out = {}
+    for i, b in enumerate(blocks):
+        if not isinstance(b, dict):
+            raise TypeError(f"blocks[{i}] must be a dict, got {type(b).__name__}")
+        unknown = sorted(set(b) - {"name", "xy", "label", "kind", "size",
+                                   "fontsize", "style"})
+        if unknown:
+            raise ValueError(f"blocks[{i}] has unknown key(s) {unknown}")
+        if "name" not in b or not isinstance(b["name"], str):
+            raise ValueError(f"blocks[{i}] needs a 'name' (str)")
+        name = b["name"]
+        if name in out:
+            raise ValueError(f"blocks: duplicate name {name!r}")
+        kind = b.get("kind", "block")
+        if kind not in _KINDS:
+            raise ValueError(f"blocks[{i}] ({name!r}): kind must be one of "
+                             f"{_KINDS}, got {kind!r}")
+        xy = _point(b.get("xy"), f"blocks[{i}]['xy'] ({name!r})")
+        if kind == "block":
+            size = b.get("size", _BLOCK_SIZE)
+            w, h = _point(size, f"blocks[{i}]['size'] ({name!r})")
+            if w <= 0 or h <= 0:
+                raise ValueError(f"blocks[{i}]['size'] ({name!r}) must be "
+                                 f"positive, got {size!r}")
+        elif kind == "sum":
+            r = b.get("size", _SUM_RADIUS)
+            if not isinstance(r, numbers.Real) or r <= 0:
+                raise ValueError(f"blocks[{i}]['size'] ({name!r}) of a sum is "
+                                 f"its radius, a positive number; got {r!r}")
+            w = h = 2 * float(r)
+        else:
+            w = h = 0.0
+        label = b.get("label", "")
+        if not isinstance(label, str):
+            raise TypeError(f"blocks[{i}]['label'] ({name!r}) must be a str")
+        out[name] = {"xy": xy, "w": float(w), "h": float(h), "kind": kind,
+                     "label": label, "fontsize": b.get("fontsize", 11),
+                     "style": b.get("style", "solid")}
+    return out
+
+
+def _port(block, toward):
+    """Point on the outline of ``block`` where a wire to ``toward`` attaches."""
+    c, kind = block["xy"], block["kind"]
+    if kind in ("node", "branch"):
+        return c.copy()
+    d = toward - c
+    hw, hh = block["w"] / 2, block["h"] / 2
+    if kind == "sum":
+        if abs(d[0]) >= abs(d[1]):
+            return c + np.array([np.sign(d[0]) * hw, 0.0])
+        return c + np.array([0.0, np.sign(d[1]) * hh])
+    # rectangle: keep the height / abscissa when level with the block
+    if abs(d[0]) > hw and abs(d[1]) <= hh + 1e-12:
+        return np.array([c[0] + np.sign(d[0]) * hw, toward[1]])
+    if abs(d[1]) > hh and abs(d[0]) <= hw + 1e-12:
+        return np.array([toward[0], c[1] + np.sign(d[1]) * hh])
+    if abs(d[0]) / max(hw, 1e-12) >= abs(d[1]) / max(hh, 1e-12):
+        return c + np.array([np.sign(d[0]) * hw, 0.0])
+    return c + np.array([0.0, np.sign(d[1]) * hh])
+
+
+def _draw_block(ax, b):
+    from matplotlib.patches import Circle, FancyBboxPatch
+
+    x, y = b["xy"]
+    if b["kind"] == "block":
+        ax.add_patch(FancyBboxPatch((x - b["w"] / 2, y - b["h"] / 2), b["w"], b["h"],
+                                    boxstyle="square,pad=0", fc="white", ec="k",
+                                    lw=1.2, ls=b["style"], zorder=3))
+        ax.text(x, y, b["label"], ha="center", va="center",
+                fontsize=b["fontsize"], zorder=4)
+    elif b["kind"] == "sum":
+        ax.add_patch(Circle((x, y), b["w"] / 2, fc="white", ec="k", lw=1.2,
+                            zorder=3))
+        if b["label"]:
+            ax.text(x, y + b["h"] / 2 + 0.05, b["label"], ha="center",
+                    va="bottom", fontsize=b["fontsize"] - 2)
+    elif b["kind"] == "branch":
+        ax.plot([x], [y], "o", color="k", ms=4, zorder=4)
+        if b["label"]:
+            ax.text(x, y + 0.08, b["label"], ha="center", va="bottom",
+                    fontsize=b["fontsize"] - 1)
+    elif b["label"]:                       # node: a terminal label
+        ax.text(x, y, b["label"], ha="center", va="center",
+                fontsize=b["fontsize"])
+
+
+def _resolve(end, blocks, name):
+    if isinstance(end, str):
+        if end not in blocks:
+            raise ValueError(f"{name} names an unknown block {end!r}; known: "
+                             f"{sorted(blocks)}")
+        return blocks[end]
+    return {"xy": _point(end, name), "w": 0.0, "h": 0.0, "kind": "node",
+            "label": ""}
+
+
+def _draw_wire(ax, i, w, blocks):
+    if not isinstance(w, dict):
+        raise TypeError(f"wires[{i}] must be a dict, got {type(w).__name__}")
+    unknown = sorted(set(w) - {"src", "dst", "label", "via", "sign",
+                               "label_at", "label_side", "arrow", "fontsize"})
+    if unknown:
+        raise ValueError(f"wires[{i}] has unknown key(s) {unknown}")
+    for key in ("src", "dst"):
+        if key not in w:
+            raise ValueError(f"wires[{i}] needs a {key!r}")
+    src = _resolve(w["src"], blocks, f"wires[{i}]['src']")
+    dst = _resolve(w["dst"], blocks, f"wires[{i}]['dst']")
+    via = [_point(p, f"wires[{i}]['via'][{k}]") for k, p in
+           enumerate(w.get("via", []))]
+    first = via[0] if via else dst["xy"]
+    last = via[-1] if via else src["xy"]
+    p0 = _port(src, first)
+    p1 = _port(dst, last)
+    if not via and src["kind"] not in ("block",) and dst["kind"] == "block":
+        p1 = _port(dst, p0)
+    if not via and dst["kind"] not in ("block",) and src["kind"] == "block":
+        p0 = _port(src, p1)
+    pts = np.array([p0, *via, p1])
+    ax.plot(pts[:-1, 0], pts[:-1, 1], color="k", lw=1.1, zorder=2,
+            solid_capstyle="butt")
+    if w.get("arrow", True):
+        ax.annotate("", xy=pts[-1], xytext=pts[-2],
+                    arrowprops=dict(arrowstyle="-|>", color="k", lw=1.1,
+                                    shrinkA=0, shrinkB=0, mutation_scale=11),
+                    zorder=2)
+    else:
+        ax.plot(pts[-2:, 0], pts[-2:, 1], color="k", lw=1.1, zorder=2)
+    sign = w.get("sign")
+    if sign is not None:
+        if sign not in ("+", "-"):
+            raise ValueError(f"wires[{i}]['sign'] must be '+' or '-', got {sign!r}")
+        d = pts[-2] - pts[-1]
+        n = d / (np.linalg.norm(d) or 1.0)
+        perp = np.array([-n[1], n[0]])
+        if perp[1] < 0 or (perp[1] == 0 and perp[0] < 0):
+            perp = -perp
+        at = pts[-1] + 0.16 * n + 0.12 * perp
+        ax.text(*at, "$-$" if sign == "-" else "$+$", ha="center", va="center",
+                fontsize=10, zorder=4)
+    label = w.get("label")
+    if label:
+        seg = np.diff(pts, axis=0)
+        lengths = np.linalg.norm(seg, axis=1)
+        k = w.get("label_at")
+        if k is None:
+            k = int(np.argmax(lengths))
+        if not isinstance(k, numbers.Integral) or not -len(seg) <= k < len(seg):
+            raise ValueError(f"wires[{i}]['label_at'] must be a segment index "
+                             f"in [0, {len(seg)}), got {k!r}")
+        mid = (pts[k] + pts[k + 1]) / 2
+        horizontal = abs(seg[k][0]) >= abs(seg[k][1])
+        side = w.get("label_side", "above" if horizontal else "right")
+        offsets = {"above": ((0, 0.07), "center", "bottom"),
+                   "below": ((0, -0.07), "center", "top"),
+                   "left": ((-0.07, 0), "right", "center"),
+                   "right": ((0.07, 0), "left", "center")}
+        if side not in offsets:
+            raise ValueError(f"wires[{i}]['label_side'] must be one of "
+                             f"{sorted(offsets)}, got {side!r}")
+        off, ha, va = offsets[side]
+        ax.text(mid[0] + off[0], mid[1] + off[1], label, ha=ha, va=va,
+                fontsize=w.get("fontsize", 10), zorder=4)
+    return pts
+
+
+def _draw_group(ax, i, g, blocks):
+    from matplotlib.patches import Rectangle
+
+    if not isinstance(g, dict):
+        raise TypeError(f"groups[{i}] must be a dict, got {type(g).__name__}")
+    members = g.get("members")
+    if not members or isinstance(members, str):
+        raise ValueError(f"groups[{i}]['members'] must be a non-empty list of "
+                         "block names")
+    for m in members:
+        if m not in blocks:
+            raise ValueError(f"groups[{i}] names an unknown block {m!r}")
+    pad = g.get("pad", 0.25)
+    if not isinstance(pad, numbers.Real) or pad < 0:
+        raise ValueError(f"groups[{i}]['pad'] must be a number >= 0, got {pad!r}")
+    lo = np.min([blocks[m]["xy"] - [blocks[m]["w"] / 2, blocks[m]["h"] / 2]
+                 for m in members], axis=0) - pad
+    hi = np.max([blocks[m]["xy"] + [blocks[m]["w"] / 2, blocks[m]["h"] / 2]
+                 for m in members], axis=0) + pad
+    ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, ec="k", lw=1.0,
+                           ls=(0, (5, 3)), zorder=1))
+    label = g.get("label", "")
+    loc = g.get("label_loc", "top")
+    if loc not in ("top", "bottom"):
+        raise ValueError(f"groups[{i}]['label_loc'] must be 'top' or 'bottom'")
+    if label:
+        y = hi[1] + 0.06 if loc == "top" else lo[1] - 0.06
+        ax.text((lo[0] + hi[0]) / 2, y, label, ha="center",
+                va="bottom" if loc == "top" else "top", fontsize=11)
+    return lo, hi
+
+
+def block_diagram(blocks, wires, *, groups=(), ax=None, title=None,
+                  margin=0.35, scale=1.0):
+    """Draw a control block diagram.
+
+    Parameters
+    ----------
+    blocks : sequence of dict
+        The elements (see the module notes): ``name``, ``xy``, and optionally
+        ``label``, ``kind`` (``"block"``, ``"sum"``, ``"node"``,
+        ``"branch"``), ``size``, ``fontsize``, ``style`` (line style of a
+        block's outline).
+    wires : sequence of dict
+        The arrows: ``src``, ``dst`` and optionally ``label``, ``via``,
+        ``sign``, ``label_at``, ``label_side``, ``arrow`` (False: a plain
+        line, to join a branch).
+    groups : sequence of dict, optional
+        Dashed frames around ``members`` with a ``label`` (e.g. the
+        decoupled plant :math:`G_x`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure if None; its size follows the diagram).
+    title : str, optional
+    margin : float
+        Blank border around the drawing [diagram units].
+    scale : float
+        Inches per diagram unit for a new figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``blocks``, ``wires`` or ``groups`` are not sequences of dicts,
+        or a label is not a string.
+    ValueError
+        On an unknown key, a duplicate or unknown block name, a bad kind,
+        a non-finite position or a non-positive size.
+
+    Examples
+    --------
+    >>> fig = block_diagram(
+    ...     [{"name": "in", "xy": (0, 0), "kind": "node"},
+    ...      {"name": "G", "xy": (1.5, 0), "label": "$G$"},
+    ...      {"name": "out", "xy": (3, 0), "kind": "node"}],
+    ...     [{"src": "in", "dst": "G", "label": r"$\\tau$"},
+    ...      {"src": "G", "dst": "out", "label": "$a$"}])
+    """
+    import matplotlib.pyplot as plt
+
+    B = _check_blocks(blocks)
+    if isinstance(wires, (dict, str)):
+        raise TypeError(f"wires must be a sequence of dicts, got "
+                        f"{type(wires).__name__}")
+    if isinstance(groups, (dict, str)):
+        raise TypeError(f"groups must be a sequence of dicts, got "
+                        f"{type(groups).__name__}")
+    scale = as_positive(scale, "scale")
+    pts = [b["xy"] + s * np.array([b["w"], b["h"]]) / 2
+           for b in B.values() for s in (-1, 1)]
+    if ax is None:
+        fig, ax = plt.subplots()
+    else:
+        fig = ax.figure
+    for b in B.values():
+        _draw_block(ax, b)
+    for i, w in enumerate(wires):
+        pts.extend(_draw_wire(ax, i, w, B))
+    for i, g in enumerate(groups):
+        lo, hi = _draw_group(ax, i, g, B)
+        pts.extend([lo - [0, 0.3], hi + [0, 0.3]])
+    pts = np.array(pts)
+    lo = pts.min(axis=0) - margin
+    hi = pts.max(axis=0) + margin
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.axis("off")
+    if title:
+        ax.set_title(title)
+    if len(fig.axes) == 1:
+        size = (hi - lo) * scale
+        fig.set_size_inches(max(size[0], 2.0), max(size[1], 1.0))
+    return fig
+
+
+def _check_labels(labels, name):
+    if isinstance(labels, str) or not all(isinstance(s, str) for s in labels):
+        raise TypeError(f"{name} must be a sequence of str")
+    labels = list(labels)
+    if not labels:
+        raise ValueError(f"{name} must not be empty")
+    return labels
+
+
+def chain_diagram(labels, signals, *, group=None, group_label=None, ax=None,
+                  spacing=2.0, size=_BLOCK_SIZE, title=None):
+    """A chain of blocks in series, optionally framed as one new plant.
+
+    Draws ``signals[0] -> [labels[0]] -> signals[1] -> ... -> signals[-1]``,
+    e.g. the report's Fig 1.5 (``J_tau^{-T} -> G -> J_a^{-1}``, framed as
+    :math:`G_x`) or Fig 1.7 (``V^{-H} -> G -> U^{-1}``, framed as
+    :math:`G_{SVD}`).
+
+    Parameters
+    ----------
+    labels : sequence of str, length n
+        Block labels, left to right.
+    signals : sequence of str, length n + 1
+        Wire labels: the input, the n - 1 intermediate signals, the output.
+    group : sequence of int or True, optional
+        Indices of the blocks to frame with a dashed line (``True``: all).
+    group_label : str, optional
+        Label of the frame (e.g. ``r"$\\mathbf{G}_x$"``).
+    spacing : float
+        Distance between block centres [diagram units].
+    size : (float, float)
+        Block size.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If labels are not strings.
+    ValueError
+        If ``len(signals) != len(labels) + 1`` or a group index is out of
+        range.
+    """
+    labels = _check_labels(labels, "labels")
+    signals = _check_labels(signals, "signals")
+    n = len(labels)
+    if len(signals) != n + 1:
+        raise ValueError(f"signals must have len(labels) + 1 = {n + 1} entries, "
+                         f"got {len(signals)}")
+    spacing = as_positive(spacing, "spacing")
+    blocks = [{"name": "in", "xy": (0.0, 0.0), "kind": "node"}]
+    blocks += [{"name": f"b{i}", "xy": (spacing * (i + 1), 0.0),
+                "label": lab, "size": size} for i, lab in enumerate(labels)]
+    blocks += [{"name": "out", "xy": (spacing * (n + 1), 0.0), "kind": "node"}]
+    names = ["in"] + [f"b{i}" for i in range(n)] + ["out"]
+    wires = [{"src": a, "dst": b, "label": s}
+             for a, b, s in zip(names[:-1], names[1:], signals)]
+    groups = ()
+    if group is not None:
+        idx = list(range(n)) if group is True else list(group)
+        for i in idx:
+            if not isinstance(i, numbers.Integral) or not 0 <= i < n:
+                raise ValueError(f"group indices must be in [0, {n}), got {i!r}")
+        groups = [{"members": [f"b{i}" for i in idx],
+                   "label": group_label or ""}]
+    return block_diagram(blocks, wires, groups=groups, ax=ax, title=title)
+
+
+def feedback_diagram(labels, signals, *, controller=0, reference=None,
+                     disturbance=None, group=None, group_label=None, ax=None,
+                     spacing=1.9, size=_BLOCK_SIZE, title=None):
+    """A negative-feedback loop around a chain of blocks.
+
+    The chain ``labels`` (controller first, e.g. ``[K_c, J_tau^{-T}, G,
+    J_a^{-1}]`` for the report's Fig 1.14, or ``[K_svd, V^{-H}, G, U^{-1}]``
+    for Fig 1.15) sits in the forward path; its output is fed back to a
+    summing junction in front of the controller (``u = -K y``).
+
+    Parameters
+    ----------
+    labels : sequence of str, length n
+        Blocks of the forward path, left to right.
+    signals : sequence of str, length n
+        Labels of the wires *after* each block (the last one is the fed-back
+        output).
+    controller : int
+        Index of the block after the summing junction (default 0).
+    reference : str, optional
+        Label of an external input entering the summing junction; without
+        it, the junction only changes the sign of the feedback.
+    disturbance : str, optional
+        Label of an exogenous input drawn from above into the block labelled
+        ``G`` (or the middle block), e.g. the ground motion.
+    group : sequence of int or True, optional
+        Blocks to frame with a dashed line (e.g. the controller and the two
+        decoupling matrices, the full controller implemented on the
+        actuators).
+    group_label : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`chain_diagram`; ``len(signals)`` must equal
+        ``len(labels)``.
+    """
+    labels = _check_labels(labels, "labels")
+    signals = _check_labels(signals, "signals")
+    n = len(labels)
+    if len(signals) != n:
+        raise ValueError(f"signals must have len(labels) = {n} entries, got "
+                         f"{len(signals)}")
+    if not isinstance(controller, numbers.Integral) or not 0 <= controller < n:
+        raise ValueError(f"controller must be an index in [0, {n}), got "
+                         f"{controller!r}")
+    spacing = as_positive(spacing, "spacing")
+    h = float(size[1])
+    x0 = 0.9 if reference else 0.0
+    blocks = [{"name": "sum", "xy": (x0, 0.0), "kind": "sum"}]
+    if reference:
+        blocks.append({"name": "ref", "xy": (-0.2, 0.0), "kind": "node"})
+    xs = [x0 + spacing * (i + 0.8) for i in range(n)]
+    blocks += [{"name": f"b{i}", "xy": (x, 0.0), "label": lab, "size": size}
+               for i, (x, lab) in enumerate(zip(xs, labels))]
+    xout = xs[-1] + spacing * 0.9
+    blocks += [{"name": "branch", "xy": (xout - 0.35 * spacing, 0.0),
+                "kind": "branch"},
+               {"name": "out", "xy": (xout, 0.0), "kind": "node"}]
+    wires = []
+    if reference:
+        wires.append({"src": "ref", "dst": "sum", "label": reference,
+                      "sign": "+"})
+    wires.append({"src": "sum", "dst": "b0",
+                  "label": signals[-1] if not reference else r"$\epsilon$"})
+    wires[-1]["label"] = "" if not reference else r"$\epsilon$"
+    for i in range(n - 1):
+        wires.append({"src": f"b{i}", "dst": f"b{i + 1}", "label": signals[i]})
+    wires.append({"src": f"b{n - 1}", "dst": "branch", "label": signals[-1],
+                  "arrow": False})
+    wires.append({"src": "branch", "dst": "out"})
+    ybot = -h / 2 - 0.7
+    wires.append({"src": "branch", "dst": "sum",
+                  "via": [(blocks[-2]["xy"][0], ybot), (x0, ybot)],
+                  "sign": "-"})
+    if disturbance:
+        gi = next((i for i, lab in enumerate(labels) if lab.strip("$") in
+                   ("G", r"\mathbf{G}", r"\boldsymbol{G}")), n // 2)
+        blocks.append({"name": "dist", "xy": (xs[gi], h / 2 + 0.75),
+                       "kind": "node"})
+        wires.append({"src": "dist", "dst": f"b{gi}", "label": disturbance,
+                      "label_side": "right"})
+    groups = ()
+    if group is not None:
+        idx = list(range(n)) if group is True else list(group)
+        for i in idx:
+            if not isinstance(i, numbers.Integral) or not 0 <= i < n:
+                raise ValueError(f"group indices must be in [0, {n}), got {i!r}")
+        groups = [{"members": [f"b{i}" for i in idx], "label": group_label or ""}]
+    return block_diagram(blocks, wires, groups=groups, ax=ax, title=title)
+
+
+def plant_block(inputs, outputs, *, label="$G$", ax=None, width=1.4,
+                pitch=0.4, wire=1.1, input_title=None, output_title=None):
+    """A plant as one block with its named inputs and outputs (Fig 1.3).
+
+    Parameters
+    ----------
+    inputs, outputs : sequence of str
+        Signal names, drawn top to bottom (e.g. a plant's ``input_labels``).
+        Names that are not mathtext are wrapped in ``$...$`` with a subscript
+        for a trailing index (``"Ax1"`` -> ``$A_{x1}$``).
+    label : str
+        Label inside the block.
+    width, pitch, wire : float
+        Block width, distance between wires, wire length [diagram units].
+    input_title, output_title : str, optional
+        A brace label for the input and output groups (e.g. "actuators").
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError, ValueError
+        If the names are not non-empty sequences of str.
+    """
+    inputs = _check_labels(inputs, "inputs")
+    outputs = _check_labels(outputs, "outputs")
+    n = max(len(inputs), len(outputs))
+    h = pitch * (n + 0.5)
+    blocks = [{"name": "G", "xy": (0.0, 0.0), "label": label,
+               "size": (width, h), "fontsize": 14}]
+    wires = []
+    for side, names, sgn in (("in", inputs, -1), ("out", outputs, 1)):
+        ys = pitch * ((len(names) - 1) / 2 - np.arange(len(names)))
+        for k, (nm, y) in enumerate(zip(names, ys)):
+            node = f"{side}{k}"
+            blocks.append({"name": node, "xy": (sgn * (width / 2 + wire), y),
+                           "kind": "node"})
+            lab = _mathname(nm)
+            wires.append({"src": node, "dst": "G", "label": lab} if sgn < 0 else
+                         {"src": "G", "dst": node, "label": lab})
+    fig = block_diagram(blocks, wires, ax=ax)
+    a = fig.axes[0] if ax is None else ax
+    for title, x in ((input_title, -(width / 2 + wire / 2)),
+                     (output_title, width / 2 + wire / 2)):
+        if title:
+            a.text(x, h / 2 + 0.15, title, ha="center", va="bottom", fontsize=9,
+                   style="italic")
+    if input_title or output_title:
+        y0, y1 = a.get_ylim()
+        a.set_ylim(y0, y1 + 0.3)
+    return fig
+
+
+def _mathname(name):
+    if "$" in name:
+        return name
+    import re
+
+    m = re.fullmatch(r"([A-Za-z])([A-Za-z]*)(\d*)", name)
+    if not m:
+        return name
+    head, letters, digits = m.groups()
+    sub = letters + digits
+    return f"${head}_{{{sub}}}$" if sub else f"${head}$"
+
+
+# ----------------------------------------------------------------------
+# gravimeter drawings
+# ----------------------------------------------------------------------
+def _zigzag(p0, p1, n=6, width=0.04, lead=0.2):
+    """Points of a spring symbol from p0 to p1 (any direction)."""
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    d = p1 - p0
+    L = np.linalg.norm(d)
+    t = d / L
+    nrm = np.array([-t[1], t[0]])
+    a, b = lead * L, (1 - lead) * L
+    s = np.linspace(a, b, 2 * n + 1)
+    off = np.zeros_like(s)
+    off[1:-1:2] = width
+    off[2:-1:2] = -width
+    pts = [p0, p0 + a * t]
+    pts += [p0 + si * t + oi * nrm for si, oi in zip(s, off)]
+    pts += [p0 + b * t, p1]
+    return np.array(pts)
+
+
+def _damper(ax, p0, p1, width=0.035, color="k", lw=1.0):
+    """Dashpot symbol from p0 to p1."""
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    d = p1 - p0
+    L = np.linalg.norm(d)
+    t, nrm = d / L, np.array([-d[1], d[0]]) / L
+    c0, c1 = p0 + 0.35 * L * t, p0 + 0.65 * L * t
+    cup = [c1 + width * nrm, c0 + width * nrm, c0 - width * nrm, c1 - width * nrm]
+    ax.plot(*np.array(cup).T, color=color, lw=lw)
+    ax.plot(*np.array([p0, c0]).T, color=color, lw=lw)
+    piston = p0 + 0.55 * L * t
+    ax.plot(*np.array([piston + 0.8 * width * nrm, piston - 0.8 * width * nrm]).T,
+            color=color, lw=lw * 1.6)
+    ax.plot(*np.array([piston, p1]).T, color=color, lw=lw)
+
+
+def _actuator(ax, p0, p1, width=0.03, color="C3", lw=1.0, label=None,
+              fontsize=8):
+    """Force actuator symbol (a box with an arrow) from p0 to p1."""
+    from matplotlib.patches import Polygon
+
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    d = p1 - p0
+    L = np.linalg.norm(d)
+    t, nrm = d / L, np.array([-d[1], d[0]]) / L
+    c0, c1 = p0 + 0.3 * L * t, p0 + 0.7 * L * t
+    box = [c0 + width * nrm, c1 + width * nrm, c1 - width * nrm, c0 - width * nrm]
+    ax.add_patch(Polygon(box, closed=True, fc="white", ec=color, lw=lw, zorder=3))
+    ax.plot(*np.array([p0, c0]).T, color=color, lw=lw)
+    ax.plot(*np.array([c1, p1]).T, color=color, lw=lw)
+    ax.annotate("", xy=c1 - 0.05 * L * t, xytext=c0 + 0.05 * L * t,
+                arrowprops=dict(arrowstyle="-|>", color=color, lw=lw,
+                                shrinkA=0, shrinkB=0, mutation_scale=7),
+                zorder=4)
+    if label:
+        mid = (c0 + c1) / 2 + 1.6 * width * nrm
+        ax.text(*mid, label, color=color, fontsize=fontsize, ha="center",
+                va="center", zorder=5)
+
+
+def _strut_symbol(ax, p_ground, p_body, *, scale=1.0, label=None,
+                  annotate=False, fontsize=8, k=None, c=None):
+    """Spring, damper and actuator in parallel between two end plates."""
+    pg, pb = np.asarray(p_ground, float), np.asarray(p_body, float)
+    d = pb - pg
+    L = np.linalg.norm(d)
+    t, nrm = d / L, np.array([-d[1], d[0]]) / L
+    gap = 0.09 * scale
+    e0, e1 = pg + 0.12 * L * t, pb - 0.12 * L * t
+    # end plates and the stems to the joints
+    for e, p in ((e0, pg), (e1, pb)):
+        ax.plot(*np.array([e + 1.25 * gap * nrm, e - 1.25 * gap * nrm]).T,
+                color="k", lw=1.4)
+        ax.plot(*np.array([p, e]).T, color="k", lw=1.2)
+    # spring (+nrm), damper (centre), actuator (-nrm)
+    spring = _zigzag(e0 + gap * nrm, e1 + gap * nrm, n=4, width=0.025 * scale,
+                     lead=0.15)
+    ax.plot(*spring.T, color="k", lw=0.9)
+    _damper(ax, e0, e1, width=0.022 * scale, lw=0.9)
+    _actuator(ax, e0 - gap * nrm, e1 - gap * nrm, width=0.02 * scale, lw=0.9)
+    ax.plot(*np.array([pg]).T, "o", ms=3.5, mfc="white", mec="k", zorder=5)
+    ax.plot(*np.array([pb]).T, "o", ms=3.5, mfc="white", mec="k", zorder=5)
+    if annotate:
+        mid = (e0 + e1) / 2
+        ax.text(*(mid + 2.0 * gap * nrm), k or "$k$", fontsize=fontsize,
+                ha="center", va="center")
+        ax.text(*(mid + 0.45 * gap * nrm + 0.02 * t), c or "$c$",
+                fontsize=fontsize, ha="center", va="center")
+        ax.text(*(mid - 2.0 * gap * nrm), label or "$F$", fontsize=fontsize,
+                ha="center", va="center", color="C3")
+    elif label:
+        ax.text(*((e0 + e1) / 2 - 2.6 * gap * nrm), label, fontsize=fontsize,
+                ha="center", va="center", color="C3")
+
+
+def _ground(ax, p, normal, length=0.35, color="k"):
+    """Hatched ground line through p, hatches on the side opposite normal."""
+    p, n = np.asarray(p, float), np.asarray(normal, float)
+    n = n / np.linalg.norm(n)
+    t = np.array([-n[1], n[0]])
+    a, b = p - length / 2 * t, p + length / 2 * t
+    ax.plot(*np.array([a, b]).T, color=color, lw=1.5)
+    for s in np.linspace(0, 1, 8):
+        q = a + s * (b - a)
+        ax.plot(*np.array([q, q - 0.05 * n - 0.04 * t]).T, color=color, lw=0.7)
+
+
+def _frame(ax, origin, name, *, size=0.22, color="C0", rz=True, fontsize=10,
+           name_offset=(0.04, 0.04)):
+    """Draw a planar frame: x and y arrows and an Rz (counter-clockwise) arc."""
+    from matplotlib.patches import Arc
+
+    o = np.asarray(origin, float)
+    for d, lab in (((1, 0), "x"), ((0, 1), "y")):
+        ax.annotate("", xy=o + size * np.array(d), xytext=o,
+                    arrowprops=dict(arrowstyle="-|>", color=color, lw=1.4,
+                                    shrinkA=0, shrinkB=0, mutation_scale=10),
+                    zorder=6)
+        ax.text(*(o + (size + 0.05) * np.array(d)), f"${lab}$", color=color,
+                fontsize=fontsize - 1, ha="center", va="center", zorder=6)
+    if rz:
+        r = 0.45 * size
+        ax.add_patch(Arc(o, 2 * r, 2 * r, theta1=15, theta2=290, color=color,
+                         lw=1.0, zorder=6))
+        end = o + r * np.array([np.cos(np.radians(290)), np.sin(np.radians(290))])
+        tang = np.array([np.sin(np.radians(290)), -np.cos(np.radians(290))])
+        ax.annotate("", xy=end - 0.001 * tang, xytext=end - 0.05 * tang,
+                    arrowprops=dict(arrowstyle="-|>", color=color, lw=1.0,
+                                    shrinkA=0, shrinkB=0, mutation_scale=8),
+                    zorder=6)
+        ax.text(*(o + np.array([-1.25 * r, -1.15 * r])), "$R_z$", color=color,
+                fontsize=fontsize - 2, ha="right", va="top", zorder=6)
+    ax.plot(*o, "o", color=color, ms=3.5, zorder=7)
+    ax.text(*(o + np.array([-0.05, 0.05])), name, color=color,
+            fontsize=fontsize, ha="right", va="bottom", zorder=7)
+
+
+def _dim(ax, p0, p1, text, *, offset=(0, 0), fontsize=8, color="0.35"):
+    """Dimension arrow between two points with a label at its middle."""
+    p0 = np.asarray(p0, float) + offset
+    p1 = np.asarray(p1, float) + offset
+    ax.annotate("", xy=p1, xytext=p0,
+                arrowprops=dict(arrowstyle="<|-|>", color=color, lw=0.7,
+                                shrinkA=0, shrinkB=0, mutation_scale=6))
+    mid = (p0 + p1) / 2
+    horiz = abs(p1[0] - p0[0]) >= abs(p1[1] - p0[1])
+    ax.text(mid[0] + (0 if horiz else 0.03), mid[1] + (0.03 if horiz else 0),
+            text, ha="center" if horiz else "left",
+            va="bottom" if horiz else "center", fontsize=fontsize, color=color)
+
+
+def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
+               **overrides):
+    """The gravimeter drawn from its model (report's Figs 1.1, 1.20-1.24).
+
+    The body ``l x h`` centred on its centre of mass, the three struts
+    (spring, damper and actuator in parallel) at their real joint points
+    ``(-l/2, -ha)``, ``(-la, -h/2)``, ``(la, -h/2)`` and with their real
+    length ``deq``, the two 2-axis accelerometers at ``(-l/2, -h/2)`` and
+    ``(0, h/2)``, and frames. All positions come from
+    :func:`decoupling.plants.gravimeter_model`.
+
+    Parameters
+    ----------
+    frames : dict of str -> (float, float), optional
+        Frames to draw, name (mathtext) to origin [m] in the centre-of-mass
+        coordinates; default ``{"$\\{M\\}$": (0, 0)}`` (the centre of mass).
+        Frames at the same origin are drawn once, with both names.
+    ax : matplotlib.axes.Axes, optional
+    annotate : bool
+        Add the dimensions (``l, h, la, ha``) and the signal names.
+    sensors : bool
+        Draw the accelerometers.
+    **overrides : float
+        Gravimeter parameters (``la=0.35``, ``ha=0``...), see
+        :func:`decoupling.plants.gravimeter_parameters`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError, ValueError
+        For unknown or bad parameters, or a frame origin that is not a
+        finite pair.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    from . import plants
+
+    p = plants.gravimeter_parameters(**overrides)
+    model = plants.gravimeter_model(**overrides)
+    l, h, la, ha, deq = p["l"], p["h"], p["la"], p["ha"], p["deq"]
+    if frames is None:
+        frames = {r"$\{M\}$": (0.0, 0.0)}
+    if not isinstance(frames, dict):
+        raise TypeError(f"frames must be a dict name -> (x, y), got "
+                        f"{type(frames).__name__}")
+    frames = {str(k): _point(v, f"frames[{k!r}]") for k, v in frames.items()}
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(4.2 + 2.2 * l, 4.2 + 2.2 * h))
+    else:
+        fig = ax.figure
+    ax.add_patch(Rectangle((-l / 2, -h / 2), l, h, fc="0.92", ec="k", lw=1.5,
+                           zorder=1))
+    # struts from the model: body point b_i, direction s_i, ground end b - deq s
+    sc = min(l, h)
+    for i, (b, s) in enumerate(zip(model.actuator_points, model.actuator_dirs)):
+        g = b - deq * s
+        _strut_symbol(ax, g, b, scale=1.0, label=f"$F_{i + 1}$" if annotate else None)
+        _ground(ax, g, s, length=0.3)
+    if sensors:
+        # the accelerometers sit on the body: their box is drawn inside it,
+        # one corner at the measurement point
+        for j, q in enumerate(model.sensor_points):
+            inward = -np.sign(q) * (np.abs(q) > 1e-12)
+            box = q + np.where(inward > 0, 0.0, np.where(inward < 0, -0.1, -0.05))
+            ax.add_patch(Rectangle(box, 0.1, 0.1, fc="C2", ec="k", lw=0.8,
+                                   zorder=5))
+            ax.plot(*q, "o", color="k", ms=2.5, zorder=6)
+            if annotate:
+                for d, ax_name in (((1, 0), "x"), ((0, 1), "y")):
+                    tip = q + 0.22 * np.array(d)
+                    ax.annotate("", xy=tip, xytext=q, arrowprops=dict(
+                        arrowstyle="-|>", color="C2", lw=1.0, shrinkA=0,
+                        shrinkB=0, mutation_scale=8), zorder=6)
+                    ax.text(*(tip + 0.07 * np.array(d)),
+                            f"$a_{{{j + 1}{ax_name}}}$", color="C2", fontsize=8,
+                            ha="center", va="center", zorder=6)
+    # frames, merged when they share an origin
+    merged = []
+    for name, o in frames.items():
+        for m in merged:
+            if np.allclose(m[1], o, atol=1e-9):
+                m[0].append(name)
+                break
+        else:
+            merged.append(([name], o))
+    for k, (names, o) in enumerate(merged):
+        _frame(ax, o, ", ".join(names), color=f"C{k}" if k != 2 else "C4",
+               size=0.22 * sc / 1.0)
+    if annotate:
+        _dim(ax, (-l / 2, -h / 2), (l / 2, -h / 2), "$l$",
+             offset=(0, -deq - 0.17))
+        _dim(ax, (l / 2, -h / 2), (l / 2, h / 2), "$h$", offset=(0.12, 0))
+        if la != 0:
+            _dim(ax, (0, -h / 2), (la, -h / 2), "$l_a$", offset=(0, 0.12))
+        if ha != 0:
+            _dim(ax, (-l / 2, 0), (-l / 2, -ha), "$h_a$", offset=(0.12, 0))
+        ax.plot([0, 0], [-h / 2, h / 2], color="0.6", lw=0.5, ls=":", zorder=0)
+        ax.plot([-l / 2, l / 2], [0, 0], color="0.6", lw=0.5, ls=":", zorder=0)
+    pad = deq + 0.3
+    ax.set_xlim(-l / 2 - pad, l / 2 + 0.3)
+    ax.set_ylim(-h / 2 - pad, h / 2 + 0.4)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    return fig
+
+
+def strut(*, ax=None, **overrides):
+    """One strut: spring ``k``, damper ``c`` and force actuator in parallel.
+
+    The report's Fig 1.2, labelled with the model's values.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes, optional
+    **overrides : float
+        Gravimeter parameters (``k``, ``c``, ``deq``...).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError, ValueError
+        For unknown or bad parameters.
+    """
+    import matplotlib.pyplot as plt
+
+    from . import plants
+
+    p = plants.gravimeter_parameters(**overrides)
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(3.6, 3.6))
+    else:
+        fig = ax.figure
+    L = 1.0
+    _strut_symbol(ax, (0.0, 0.0), (0.0, L), scale=2.6, annotate=True,
+                  fontsize=9, k=f"$k$ = {p['k']:.4g} N/m",
+                  c=f"$c$ = {p['c']:.4g} N/(m/s)", label=r"$F_i$")
+    _ground(ax, (0.0, 0.0), (0.0, 1.0), length=0.7)
+    ax.plot([-0.35, 0.35], [L, L], color="0.4", lw=4, solid_capstyle="butt")
+    ax.text(0.0, L + 0.06, "body", ha="center", va="bottom", fontsize=8)
+    ax.text(0.0, -0.09, "ground", ha="center", va="top", fontsize=8)
+    ax.text(0.42, 0.5 * L, f"rest length\n$d_{{eq}}$ = {p['deq']:.3g} m",
+            fontsize=7, color="0.35", ha="left", va="center")
+    ax.set_xlim(-1.25, 1.25)
+    ax.set_ylim(-0.3, L + 0.25)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    return fig

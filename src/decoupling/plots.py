@@ -23,6 +23,8 @@ __all__ = [
     "loop_gains",
     "transmissibility",
     "style",
+    "manipulator_2d",
+    "manipulator_3d",
 ]
 
 #: Axis labels with units.
@@ -363,4 +365,216 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
     axes[0].set_ylabel(LABELS["transmissibility"])
     axes[0].legend(loc="lower left")
     fig.tight_layout()
+    return fig
+
+
+# ----------------------------------------------------------------------
+# Manipulators: joints, struts and frames (chapters 3 to 5)
+# ----------------------------------------------------------------------
+def _frames_arg(frames, d):
+    """Normalise ``frames`` to a list of (label, origin (d,), axes (d, d))."""
+    out = []
+    for label, val in (frames or {}).items():
+        if isinstance(val, tuple) and len(val) == 2:
+            o, R = val
+            R = as_array(R, f"frames[{label!r}] rotation", shape=(d, d))
+        else:
+            o, R = val, np.eye(d)
+        o = as_array(o, f"frames[{label!r}]", shape=(d,))
+        out.append((label, o, R))
+    return out
+
+
+def _struts_arg(b, s, a, d_allowed):
+    b = as_array(b, "b", ndim=2)
+    if b.shape[1] not in d_allowed:
+        raise ValueError(f"b must have shape (n, {' or '.join(map(str, d_allowed))}), "
+                         f"got {b.shape}")
+    if s is not None:
+        s = as_array(s, "s", shape=b.shape)
+        norms = np.linalg.norm(s, axis=1)
+        if np.any(norms == 0):
+            raise ValueError("s has a zero-length direction")
+        s = s / norms[:, None]
+    if a is not None:
+        a = as_array(a, "a", shape=b.shape)
+    return b, s, a
+
+
+def _extent(*arrays):
+    pts = np.vstack([np.atleast_2d(x) for x in arrays if x is not None])
+    span = float(np.max(np.ptp(pts, axis=0))) if len(pts) > 1 else 1.0
+    return pts, span if span > 0 else 1.0
+
+
+def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
+                   lines=False, labels=True, ax=None, title=None):
+    """Planar manipulator: joints, struts, lines of action and frames.
+
+    Parameters
+    ----------
+    b : array_like, shape (n, 2)
+        Body-side joint points [m].
+    s : array_like, shape (n, 2), optional
+        Strut directions, drawn as arrows of ``length`` from ``b``.
+    a : array_like, shape (n, 2), optional
+        Ground-side joint points [m]; the strut is drawn as a segment
+        ``a -> b`` (with or without ``s``).
+    frames : dict of str -> origin (2,) or (origin, rotation (2, 2)), optional
+        Frames to draw as axis pairs, e.g. ``{"{M}": [0, 0], "{K}": O_K}``;
+        the labels go next to the origins.
+    k : array_like, shape (n,), optional
+        Strut stiffnesses [N/m], written next to the joints.
+    length : float, optional
+        Arrow and frame-axis length [m] (default: a fifth of the drawing).
+    lines : bool
+        Also draw each strut's line of action (dashed), whose distances to
+        an origin give the lever arms ``b x s``.
+    labels : bool
+        Number the struts (1-based).
+    ax : matplotlib.axes.Axes, optional
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError, TypeError
+        On arrays of the wrong shape or non-finite values.
+    """
+    b, s, a = _struts_arg(b, s, a, (2,))
+    fr = _frames_arg(frames, 2)
+    n = b.shape[0]
+    if k is not None:
+        k = as_array(k, "k", shape=(n,))
+    pts, span = _extent(b, a, *[o for _, o, _ in fr])
+    L = float(length) if length else 0.2 * span
+    fig, ax = _fig_ax(ax, figsize=(5.5, 4.5))
+    for i in range(n):
+        c = f"C{i % 10}"
+        if a is not None:
+            ax.plot(*np.c_[a[i], b[i]], color=c, lw=2.5, alpha=0.6)
+            ax.plot(*a[i], "s", color=c, ms=5)
+        if s is not None:
+            ax.annotate("", xy=b[i] + L * s[i], xytext=b[i],
+                        arrowprops=dict(arrowstyle="-|>", color=c, lw=1.5))
+            if lines:
+                t = np.array([-3.0, 3.0]) * span
+                ax.plot(b[i, 0] + t * s[i, 0], b[i, 1] + t * s[i, 1], ls=":",
+                        color=c, lw=0.9)
+        ax.plot(*b[i], "o", color=c, ms=6, label=f"$b_{{{i + 1}}}$" if labels else None)
+        if labels or k is not None:
+            txt = (f"{i + 1}" if labels else "") + \
+                  (f" (k={k[i]:g})" if k is not None else "")
+            ax.annotate(txt, b[i], xytext=(5, -11), textcoords="offset points",
+                        fontsize=8, color=c)
+    for j, (label, o, R) in enumerate(fr):
+        c = "k" if j == 0 else ("C3" if j == 1 else f"C{(j + 4) % 10}")
+        for axis in range(2):
+            ax.annotate("", xy=o + 0.8 * L * R[:, axis], xytext=o,
+                        arrowprops=dict(arrowstyle="->", color=c, lw=1.4))
+        ax.plot(*o, "o", color=c, ms=4, mfc="white")
+        ax.annotate(label, o, xytext=(-14, -13), textcoords="offset points",
+                    color=c, fontsize=9)
+    lo, hi = pts.min(0) - 0.35 * span, pts.max(0) + 0.35 * span
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.set_xlabel(LABELS["x"])
+    ax.set_ylabel(LABELS["y"])
+    if title:
+        ax.set_title(title)
+    return fig
+
+
+def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
+                   length=None, labels=True, ax=None, title=None,
+                   view=(22, -60)):
+    """Spatial manipulator: joints, struts (segments or arrows) and frames.
+
+    Parameters
+    ----------
+    b : array_like, shape (n, 3)
+        Body-side joint points [m].
+    s : array_like, shape (n, 3), optional
+        Strut directions, drawn as arrows of ``length`` from ``b``.
+    a : array_like, shape (n, 3), optional
+        Ground-side joint points [m]; struts drawn as segments ``a -> b``
+        (e.g. the legs of a Stewart platform).
+    frames : dict of str -> origin (3,) or (origin, rotation (3, 3)), optional
+        Frames drawn as labelled x (red), y (green), z (blue) triads.
+    points : dict of str -> array_like (m, 3), optional
+        Other labelled points (e.g. spring attachment points).
+    length : float, optional
+        Arrow and triad length [m] (default: a fifth of the drawing).
+    labels : bool
+        Number the struts (1-based).
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        A 3-D axes (``projection="3d"``).
+    title : str, optional
+    view : (float, float)
+        Elevation and azimuth [deg].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError, TypeError
+        On arrays of the wrong shape, non-finite values, or a 2-D ``ax``.
+    """
+    import matplotlib.pyplot as plt
+
+    b, s, a = _struts_arg(b, s, a, (3,))
+    fr = _frames_arg(frames, 3)
+    pts_extra = {lab: as_array(p, f"points[{lab!r}]", ndim=2, shape=(None, 3))
+                 for lab, p in (points or {}).items()}
+    n = b.shape[0]
+    if ax is None:
+        fig = plt.figure(figsize=(6, 5))
+        ax = fig.add_subplot(projection="3d")
+    else:
+        if getattr(ax, "name", "") != "3d":
+            raise ValueError("ax must be a 3-D axes (projection='3d')")
+        fig = ax.figure
+    pts, span = _extent(b, a, *[o for _, o, _ in fr], *pts_extra.values())
+    L = float(length) if length else 0.2 * span
+    for i in range(n):
+        c = f"C{i % 10}"
+        if a is not None:
+            ax.plot(*np.c_[a[i], b[i]], color=c, lw=2.2, alpha=0.75)
+            ax.scatter(*a[i], color=c, marker="s", s=14)
+        if s is not None:
+            ax.quiver(*b[i], *(L * s[i]), color=c, lw=1.4,
+                      arrow_length_ratio=0.25)
+        ax.scatter(*b[i], color=c, s=20, depthshade=False)
+        if labels:
+            ax.text(*(b[i] + 0.03 * span), f"{i + 1}", color=c, fontsize=7)
+    for j, (lab, p) in enumerate(pts_extra.items()):
+        ax.scatter(*p.T, marker="^", s=30, color=f"C{(j + 6) % 10}", label=lab,
+                   depthshade=False)
+    for label, o, R in fr:
+        for axis, c in enumerate(("tab:red", "tab:green", "tab:blue")):
+            ax.quiver(*o, *(0.8 * L * R[:, axis]), color=c, lw=1.6,
+                      arrow_length_ratio=0.2)
+        ax.scatter(*o, color="k", s=10)
+        ax.text(*(o - 0.06 * span), label, fontsize=9)
+    mid = 0.5 * (pts.min(0) + pts.max(0))
+    half = 0.5 * span + 0.5 * L
+    ax.set_xlim(mid[0] - half, mid[0] + half)
+    ax.set_ylim(mid[1] - half, mid[1] + half)
+    ax.set_zlim(mid[2] - half, mid[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel(LABELS["x"])
+    ax.set_ylabel(LABELS["y"])
+    ax.set_zlabel(LABELS["z"])
+    ax.locator_params(nbins=4)
+    ax.view_init(*view)
+    if pts_extra:
+        ax.legend(loc="upper left")
+    if title:
+        ax.set_title(title)
     return fig

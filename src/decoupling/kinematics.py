@@ -282,7 +282,7 @@ def frame_change(origin, rotation=None):
         raise ValueError(f"origin must have shape (2,) or (3,), got {o.shape}")
     R = np.eye(d) if rotation is None else _as_rotation(rotation, d)
     # point {K} seen from {M}'s origin: u_M = u_K + theta x (O_M - O_K)
-    p = -o
+    p = 0.0 - o   # (no negative zeros)
     if d == 2:
         T = np.eye(3)
         T[0:2, 0:2] = R

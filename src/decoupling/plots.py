@@ -25,6 +25,8 @@ __all__ = [
     "style",
     "manipulator_2d",
     "manipulator_3d",
+    "response_panels",
+    "diag_offdiag_bode",
 ]
 
 #: Axis labels with units.
@@ -577,4 +579,201 @@ def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
         ax.legend(loc="upper left")
     if title:
         ax.set_title(title)
+    return fig
+
+
+def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
+                    ylim=None):
+    """Magnitude of chosen elements of several responses, one panel each.
+
+    Like :func:`transmissibility`, but every panel has its own y label, for
+    elements that carry units (e.g. the coupling from a ground rotation to a
+    payload translation, [m/rad]).
+
+    Parameters
+    ----------
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    responses : dict of str -> ndarray, shape (N, p, m)
+        Frequency responses to compare (e.g. open and closed loops).
+    channels : list of (int, int)
+        ``(output, input)`` pairs, one panel each.
+    ylabels : list of str
+        One y label (with units) per panel.
+    labels : list of str, optional
+        Panel titles.
+    ylim : (float, float), optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        If ``ylabels`` (or ``labels``) does not have one entry per channel,
+        or a channel is out of range.
+    """
+    import matplotlib.pyplot as plt
+
+    f = as_frequencies(f, "f")
+    channels = list(channels)
+    if len(ylabels) != len(channels):
+        raise ValueError(f"ylabels must have {len(channels)} entries (one per "
+                         f"channel), got {len(ylabels)}")
+    if labels is not None and len(labels) != len(channels):
+        raise ValueError(f"labels must have {len(channels)} entries, got "
+                         f"{len(labels)}")
+    if fig is None:
+        fig = plt.figure(figsize=(3.5 * len(channels), 3.4))
+    axes = fig.subplots(1, len(channels), squeeze=False)[0]
+    for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
+        for k, (name, H) in enumerate(responses.items()):
+            H = _as_response(H, f"responses[{name!r}]")
+            _check_n(f, H)
+            if not (0 <= i < H.shape[1] and 0 <= j < H.shape[2]):
+                raise ValueError(f"channel {(i, j)} is out of range for "
+                                 f"responses[{name!r}] of shape {H.shape}")
+            ax.loglog(f, np.abs(H[:, i, j]), color=f"C{k}", label=name)
+        ax.set_xlabel(LABELS["freq"])
+        ax.set_ylabel(ylabels[a])
+        ax.set_xlim(f[0], f[-1])
+        if ylim:
+            ax.set_ylim(*ylim)
+        if labels:
+            ax.set_title(labels[a])
+    axes[0].legend(loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def diag_offdiag_bode(H, f, *, labels=None, ylabel=LABELS["acc_force"],
+                      fig=None, ylim=None):
+    """Magnitude of diagonal vs off-diagonal elements, and the diagonal phase.
+
+    Parameters
+    ----------
+    H : ndarray, complex, shape (N, n, n) or control.StateSpace
+    f : array_like, shape (N,)
+        Frequencies [Hz].
+    labels : list of str, optional
+        Names of the diagonal elements.
+    ylabel : str
+        Magnitude label with units.
+    ylim : (float, float), optional
+        Magnitude limits.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes: magnitude (as :func:`diag_offdiag`) and phase [deg].
+    """
+    import matplotlib.pyplot as plt
+
+    f = as_frequencies(f, "f")
+    if hasattr(H, "A"):
+        H = freqresp(H, 2 * np.pi * f)
+    H = _as_response(H)
+    _check_n(f, H)
+    if fig is None:
+        fig = plt.figure(figsize=(7, 5.2))
+    ax_m, ax_p = fig.subplots(2, 1, sharex=True,
+                              gridspec_kw={"height_ratios": [2, 1]})
+    diag_offdiag(H, f, ax=ax_m, labels=labels, ylabel=ylabel, ylim=ylim)
+    ax_m.set_xlabel("")
+    n = min(H.shape[1], H.shape[2])
+    for i in range(n):
+        ax_p.semilogx(f, np.degrees(np.angle(H[:, i, i])))
+    ax_p.set_ylim(-200, 200)
+    ax_p.set_yticks([-180, -90, 0, 90, 180])
+    ax_p.set_xlabel(LABELS["freq"])
+    ax_p.set_ylabel(LABELS["phase"])
+    fig.tight_layout()
+    return fig
+
+
+# ----------------------------------------------------------------------
+# Stewart platform geometry (chapter 5)
+# ----------------------------------------------------------------------
+def stewart_geometry(model=None, *, spring_bottom_z=None, ax=None,
+                     view=(18, -62), title=None):
+    """3-D drawing of the Stewart platform from its model's parameters.
+
+    Draws, with :func:`manipulator_3d`, the legs between the bottom joints
+    ``a_i`` (squares) and the top joints ``b_i`` (dots), the centre of mass
+    {M} of the top platform with its axes (where the 6-axis inertial sensor
+    sits), and adds the outlines of the two platforms (through the joints)
+    and the three 3-axis springs (zig-zag lines from their bottom to their
+    top ends).
+
+    Parameters
+    ----------
+    model : RigidBodyModel, optional
+        From :func:`decoupling.plants.stewart_model` (default: the report's
+        parameters). Its actuator points and directions give ``b_i`` and
+        ``s_i``; ``a_i = b_i - l s_i`` with ``l`` the leg length of
+        :data:`decoupling.plants.STEWART_PARAMETERS` scaled to the model.
+    spring_bottom_z : float, optional
+        Height of the springs' bottom ends [m] relative to {M} (default
+        ``STEWART_PARAMETERS["spring_bottom_z"]``); the top ends are the
+        model's spring points.
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        A 3-D axes (``projection="3d"``).
+    view : (float, float)
+        Elevation and azimuth [deg].
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``model`` is not a 3-D :class:`decoupling.plants.RigidBodyModel`.
+    ValueError
+        If ``spring_bottom_z`` is not finite, is not below the spring top
+        ends, or ``ax`` is not a 3-D axes.
+    """
+    from . import plants
+
+    if model is None:
+        model = plants.stewart_model()
+    if not isinstance(model, plants.RigidBodyModel) or model.ndof != 6:
+        raise TypeError(f"model must be a 6-DoF plants.RigidBodyModel (e.g. "
+                        f"plants.stewart_model()), got {type(model).__name__}")
+    P = plants.STEWART_PARAMETERS
+    zb = P["spring_bottom_z"] if spring_bottom_z is None else spring_bottom_z
+    zb = float(as_array(zb, "spring_bottom_z", ndim=0))
+    b = model.actuator_points
+    s = model.actuator_dirs
+    # leg length: the report's legs all have the same length; recover it
+    # from the default geometry's joint pairs
+    leg = float(np.linalg.norm(P["b"] - P["a"], axis=1).mean())
+    a = b - leg * s
+    tops = np.unique(np.round(model.spring_points, 12), axis=0)
+    if np.any(tops[:, 2] <= zb):
+        raise ValueError(f"spring_bottom_z must be below the spring top ends "
+                         f"(z = {tops[:, 2].min():.4g} m), got {zb:.4g}")
+    bottoms = tops.copy()
+    bottoms[:, 2] = zb
+    fig = manipulator_3d(b, a=a, frames={"{M}": np.zeros(3)},
+                         points={"sensor at {M}": np.zeros((1, 3))},
+                         ax=ax, view=view, title=title)
+    ax = fig.axes[0] if ax is None else ax
+    for pts, c in ((a, "0.45"), (b, "0.15")):
+        ang = np.arctan2(pts[:, 1], pts[:, 0])
+        ring = pts[np.argsort(ang)]
+        ring = np.vstack([ring, ring[:1]])
+        ax.plot(*ring.T, color=c, lw=0.8, ls="--")
+    for k, (p0, p1) in enumerate(zip(bottoms, tops)):
+        t = np.linspace(0.0, 1.0, 41)
+        wig = np.where((t > 0.15) & (t < 0.85),
+                       np.sin(2 * np.pi * 6 * (t - 0.15) / 0.7), 0.0)
+        r = 0.004 * wig
+        line = p0[None] + t[:, None] * (p1 - p0)[None]
+        line[:, 0] += r
+        ax.plot(*line.T, color="C7", lw=1.1,
+                label="3-axis springs" if k == 0 else None)
+    ax.legend(loc="upper left", fontsize=7)
     return fig

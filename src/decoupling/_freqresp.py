@@ -7,6 +7,43 @@ Every frequency response in this package is a complex array of shape
 python-control's ``(p, m, N)`` with the frequency axis moved to the front
 (``np.moveaxis(resp.complex, -1, 0)``), so that numpy's batched linear
 algebra (``np.linalg.inv``, ``svd``, ``@``) applies over frequency.
+
+Algorithms
+----------
+python-control evaluates ``C (sI - A)^{-1} B + D`` one frequency at a time
+(SLICOT's TB05AD: a Hessenberg form once, then one ``O(n^2 m)`` solve per
+frequency, each a Python call). :func:`freqresp` factors ``A`` once per call
+and then does the work for all frequencies at once:
+
+``"modal"``
+    ``A = T diag(lambda) T^{-1}``, so that
+    ``G(jw) = sum_k (C t_k)(s_k B) / (jw - lambda_k) + D``: one complex
+    matrix product ``R @ W`` with ``R[i, k] = 1 / (j w_i - lambda_k)``,
+    shape (N, n), and ``W[k] = (C t_k) outer (s_k B)``, shape (n, p m).
+    Cost ``O(N n p m)``, a single BLAS call per block of frequencies.
+``"schur"``
+    ``A = Z T Z^H`` (complex Schur form, ``Z`` unitary, ``T`` upper
+    triangular), then the triangular systems ``(jw I - T) X = Z^H B`` are
+    solved for all frequencies at once by blocked back substitution (the
+    off-diagonal blocks are matrix products over all frequencies).
+    Cost ``O(N n^2 m)``, like TB05AD, but backward stable without any
+    condition on the eigenvectors (``Z`` is unitary): exact also for
+    defective ``A`` (Jordan blocks).
+
+``"auto"`` (the default) takes the modal path when it is as accurate as a
+direct solve, and the Schur path otherwise. The modal result carries an
+error of about ``eps * cond(T)`` relative to the size of its terms, so the
+decision is made on the eigenvector matrix: the columns of ``T`` are unit
+vectors (LAPACK's ``geev``), and the modal path is used only if its 2-norm
+condition number is ``cond(T) <= 1e4`` (:data:`MODAL_COND_LIMIT`; error
+about ``1e4 eps = 2e-12``, far below the ``1e-9`` target). This one test
+also catches repeated and defective eigenvalues: a Jordan block of size
+``k`` gives eigenvectors that are parallel to working precision
+(``cond(T) ~ eps^(-1/k)``, ``>= 1e5``), and two eigenvalues ``delta``
+apart with nearly parallel eigenvectors give ``cond(T) ~ 1/delta``; both
+take the exact Schur path. Repeated eigenvalues with a full set of well
+separated eigenvectors (a symmetric plant's twin modes) keep the fast path.
+A non-finite ``T`` also selects the Schur path.
 """
 from __future__ import annotations
 
@@ -14,10 +51,23 @@ import numpy as np
 
 from ._validate import as_frequencies, as_statespace
 
-__all__ = ["freqresp", "evalfr"]
+__all__ = ["freqresp", "evalfr", "MODAL_COND_LIMIT"]
+
+#: Largest condition number of the (unit-column) eigenvector matrix for which
+#: ``method="auto"`` uses the modal path.
+MODAL_COND_LIMIT = 1e4
+
+#: Target number of complex entries of the work arrays per block of
+#: frequencies (64 MiB).
+_BLOCK_ENTRIES = 1 << 22
+
+#: Entries of ``1 / (j w - lambda)`` computed per block (cache sized).
+_MODAL_BLOCK = 1 << 14
+
+_METHODS = ("auto", "modal", "schur")
 
 
-def freqresp(G, omega) -> np.ndarray:
+def freqresp(G, omega, *, method: str = "auto") -> np.ndarray:
     """Frequency response ``G(j omega)`` of a continuous-time system.
 
     Parameters
@@ -26,11 +76,16 @@ def freqresp(G, omega) -> np.ndarray:
         Continuous-time LTI system with ``p`` outputs and ``m`` inputs.
     omega : float or array_like, shape (N,)
         Angular frequencies [rad/s], >= 0 (multiply Hz by ``2*pi``).
+    method : {"auto", "modal", "schur"}
+        Algorithm (see the module notes). ``"auto"`` uses the eigenvector
+        (modal) form when its eigenvector matrix has ``cond(T) <=``
+        :data:`MODAL_COND_LIMIT` and the exact Schur form otherwise.
 
     Returns
     -------
     H : ndarray, complex, shape (N, p, m)
-        ``H[k] = C (j omega_k I - A)^{-1} B + D``.
+        ``H[k] = C (j omega_k I - A)^{-1} B + D``; python-control's
+        ``(p, m, N)`` with the frequency axis first.
 
     Raises
     ------
@@ -38,11 +93,16 @@ def freqresp(G, omega) -> np.ndarray:
         If ``G`` is not an LTI system, or ``omega`` is complex.
     ValueError
         If ``omega`` is empty, negative or not finite, if ``G`` is discrete
-        time, or if ``j omega`` is a pole of ``G``.
+        time, if ``method`` is unknown, or if ``j omega`` is a pole of ``G``
+        (an eigenvalue of ``A`` within ``100 eps ||A||`` of ``j omega``).
 
     Notes
     -----
-    Evaluated as one batched linear solve over all frequencies.
+    Against ``control.frequency_response`` (SLICOT TB05AD) the two agree to
+    ``max|error| / max|G| < 1e-9`` on the book's plants, on dense
+    lightly damped systems of 300 states and on defective ``A`` (tests in
+    ``tests/test_freqresp.py``); ``benchmarks/bench_freqresp.py`` times
+    both.
 
     Examples
     --------
@@ -52,23 +112,107 @@ def freqresp(G, omega) -> np.ndarray:
     """
     G = as_statespace(G)
     w = as_frequencies(omega)
+    if not isinstance(method, str) or method not in _METHODS:
+        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
     A, B, C, D = (np.asarray(G.A, float), np.asarray(G.B, float),
                   np.asarray(G.C, float), np.asarray(G.D, float))
     n = A.shape[0]
     if n == 0:
         return np.broadcast_to(D.astype(complex), (w.size,) + D.shape).copy()
-    Z = 1j * w[:, None, None] * np.eye(n)[None] - A[None]
-    try:
-        X = np.linalg.solve(Z, np.broadcast_to(B.astype(complex), (w.size,) + B.shape))
-    except np.linalg.LinAlgError:
-        raise ValueError("omega hits a pole of G on the imaginary axis "
-                         "(j omega I - A is singular)") from None
-    H = C[None] @ X + D[None]
-    if not np.all(np.isfinite(H)):
-        raise ValueError("omega hits a pole of G on the imaginary axis")
-    return H
+    if method in ("auto", "modal"):
+        lam, T = np.linalg.eig(A)
+        if method == "modal" or _modal_ok(T):
+            return _modal(lam, T, B, C, D, w, _pole_tol(A))
+    return _schur(A, B, C, D, w)
 
 
 def evalfr(G, omega: float) -> np.ndarray:
     """``G(j omega)`` at one angular frequency [rad/s], shape (p, m)."""
     return freqresp(G, omega)[0]
+
+
+# ----------------------------------------------------------------------
+def _modal_ok(T) -> bool:
+    """True when the eigenvector matrix is well enough conditioned."""
+    if not np.all(np.isfinite(T)):
+        return False
+    s = np.linalg.svd(T, compute_uv=False)
+    return bool(s[-1] > 0 and s[0] / s[-1] <= MODAL_COND_LIMIT)
+
+
+def _pole_tol(A) -> float:
+    return 100 * np.finfo(float).eps * max(np.linalg.norm(A, 1), 1.0)
+
+
+def _pole_error():
+    return ValueError("omega hits a pole of G on the imaginary axis "
+                      "(j omega I - A is singular)")
+
+
+def _block(N, per_frequency):
+    """Number of frequencies per block so that work arrays stay small."""
+    return int(max(1, min(N, _BLOCK_ENTRIES // max(per_frequency, 1))))
+
+
+def _modal(lam, T, B, C, D, w, tol):
+    n, m = B.shape
+    p = C.shape[0]
+    Bt = np.linalg.solve(T, B.astype(complex))              # (n, m)
+    Ct = C @ T                                               # (p, n)
+    W = (Ct.T[:, :, None] * Bt[:, None, :]).reshape(n, p * m)
+    H = np.empty((w.size, p * m), dtype=complex)
+    # 1 / (j w - lambda) in real arithmetic, by cache-sized blocks
+    a = -lam.real
+    a2 = a * a
+    step = max(16, _MODAL_BLOCK // n)
+    R = np.empty((min(step, w.size), n), dtype=complex)
+    for s in range(0, w.size, step):
+        b = w[s:s + step, None] - lam.imag[None, :]          # (Nb, n)
+        den = b * b
+        den += a2                                            # |j w - lambda|^2
+        if den.min() <= tol * tol:
+            raise _pole_error()
+        Rb = R[:b.shape[0]]
+        np.divide(a, den, out=Rb.real)
+        np.divide(b, den, out=Rb.imag)
+        np.negative(Rb.imag, out=Rb.imag)
+        np.matmul(Rb, W, out=H[s:s + step])
+    H = H.reshape(w.size, p, m)
+    H += D[None]
+    return H
+
+
+def _schur(A, B, C, D, w, nb: int = 48):
+    from scipy.linalg import schur
+
+    Tm, Z = schur(A, output="complex")                       # A = Z T Z^H
+    n, m = B.shape
+    p = C.shape[0]
+    diag = np.diag(Tm).copy()
+    if np.abs(1j * w[:, None] - diag[None, :]).min() <= _pole_tol(A):
+        raise _pole_error()
+    Bt = Z.conj().T @ B                                      # (n, m)
+    Ct = C @ Z                                               # (p, n)
+    H = np.empty((w.size, p, m), dtype=complex)
+    step = _block(w.size, n * m)
+    for s in range(0, w.size, step):
+        jw = 1j * w[s:s + step]
+        Nb = jw.size
+        X = np.empty((n, Nb, m), dtype=complex)
+        X2 = X.reshape(n, Nb * m)
+        for e in range(n, 0, -nb):                           # block rows
+            b0 = max(e - nb, 0)
+            R = np.broadcast_to(Bt[b0:e, None, :], (e - b0, Nb, m)).copy()
+            R2 = R.reshape(e - b0, Nb * m)
+            if e < n:
+                R2 += Tm[b0:e, e:] @ X2[e:]
+            for k in range(e - 1, b0 - 1, -1):               # inside the block
+                r = R[k - b0]
+                if k + 1 < e:
+                    r += (Tm[k, k + 1:e] @ X2[k + 1:e]).reshape(Nb, m)
+                X[k] = r / (jw - diag[k])[:, None]
+        H[s:s + Nb] = np.moveaxis((Ct @ X2).reshape(p, Nb, m), 0, 1)
+    H += D[None]
+    if not np.all(np.isfinite(H)):
+        raise _pole_error()
+    return H

@@ -34,13 +34,16 @@ and then does the work for all frequencies at once:
 direct solve, and the Schur path otherwise. The modal result carries an
 error of about ``eps * cond(T)`` relative to the size of its terms, so the
 decision is made on the eigenvector matrix: the columns of ``T`` are unit
-vectors (LAPACK's ``geev``), and the modal path is used only if its 2-norm
-condition number is ``cond(T) <= 1e4`` (:data:`MODAL_COND_LIMIT`; error
+vectors (LAPACK's ``geev``), and the modal path is used only if its
+1-norm condition number, estimated from the LU factors that also give
+``T^{-1} B`` (LAPACK ``gecon``, ``O(n^2)``), is ``cond_1(T) <= 1e4``
+(:data:`MODAL_COND_LIMIT`; error
 about ``1e4 eps = 2e-12``, far below the ``1e-9`` target). This one test
 also catches repeated and defective eigenvalues: a Jordan block of size
-``k`` gives eigenvectors that are parallel to working precision
-(``cond(T) ~ eps^(-1/k)``, ``>= 1e5``), and two eigenvalues ``delta``
-apart with nearly parallel eigenvectors give ``cond(T) ~ 1/delta``; both
+``k >= 2`` gives computed eigenvectors that are parallel to about
+``eps^(1/k)`` (``cond(T) >~ 1/sqrt(eps) = 7e7``), and two eigenvalues
+``2 delta`` apart with nearly parallel eigenvectors give
+``cond(T) ~ 1/delta`` (a ``2x2`` block ``[[a, 1], [delta^2, a]]``); both
 take the exact Schur path. Repeated eigenvalues with a full set of well
 separated eigenvectors (a symmetric plant's twin modes) keep the fast path.
 A non-finite ``T`` also selects the Schur path.
@@ -51,7 +54,7 @@ import numpy as np
 
 from ._validate import as_frequencies, as_statespace
 
-__all__ = ["freqresp", "evalfr", "MODAL_COND_LIMIT"]
+__all__ = ["freqresp", "evalfr", "MODAL_COND_LIMIT", "lightly_damped_system"]
 
 #: Largest condition number of the (unit-column) eigenvector matrix for which
 #: ``method="auto"`` uses the modal path.
@@ -121,8 +124,9 @@ def freqresp(G, omega, *, method: str = "auto") -> np.ndarray:
         return np.broadcast_to(D.astype(complex), (w.size,) + D.shape).copy()
     if method in ("auto", "modal"):
         lam, T = np.linalg.eig(A)
-        if method == "modal" or _modal_ok(T):
-            return _modal(lam, T, B, C, D, w, _pole_tol(A))
+        lu = _factor(T)
+        if method == "modal" or _cond_ok(T, lu):
+            return _modal(lam, T, lu, B, C, D, w, _pole_tol(A))
     return _schur(A, B, C, D, w)
 
 
@@ -132,12 +136,33 @@ def evalfr(G, omega: float) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------
-def _modal_ok(T) -> bool:
-    """True when the eigenvector matrix is well enough conditioned."""
+def _factor(T):
+    """LU factors of the eigenvector matrix (None if it is not finite)."""
+    from scipy.linalg import lu_factor
+
     if not np.all(np.isfinite(T)):
+        return None
+    import warnings
+
+    with warnings.catch_warnings():          # exactly singular T: rcond = 0
+        warnings.simplefilter("ignore")
+        return lu_factor(T, check_finite=False)
+
+
+def _cond_ok(T, lu) -> bool:
+    """True when ``cond_1(T) <= MODAL_COND_LIMIT`` (LAPACK ``zgecon``)."""
+    from scipy.linalg.lapack import get_lapack_funcs
+
+    if lu is None:
         return False
-    s = np.linalg.svd(T, compute_uv=False)
-    return bool(s[-1] > 0 and s[0] / s[-1] <= MODAL_COND_LIMIT)
+    gecon, = get_lapack_funcs(("gecon",), (lu[0],))
+    rcond, info = gecon(lu[0], np.linalg.norm(T, 1), norm="1")
+    return bool(info == 0 and rcond > 0 and 1.0 / rcond <= MODAL_COND_LIMIT)
+
+
+def _modal_ok(T) -> bool:
+    """True when the eigenvector matrix passes the modal-path test."""
+    return _cond_ok(T, _factor(T))
 
 
 def _pole_tol(A) -> float:
@@ -154,10 +179,15 @@ def _block(N, per_frequency):
     return int(max(1, min(N, _BLOCK_ENTRIES // max(per_frequency, 1))))
 
 
-def _modal(lam, T, B, C, D, w, tol):
+def _modal(lam, T, lu, B, C, D, w, tol):
+    from scipy.linalg import lu_solve
+
     n, m = B.shape
     p = C.shape[0]
-    Bt = np.linalg.solve(T, B.astype(complex))              # (n, m)
+    if lu is None:
+        raise ValueError("the eigenvectors of A are not finite: use "
+                         "method='schur' (or 'auto')")
+    Bt = lu_solve(lu, B.astype(complex), check_finite=False)  # T^-1 B, (n, m)
     Ct = C @ T                                               # (p, n)
     W = (Ct.T[:, :, None] * Bt[:, None, :]).reshape(n, p * m)
     H = np.empty((w.size, p * m), dtype=complex)
@@ -216,3 +246,74 @@ def _schur(A, B, C, D, w, nb: int = 48):
     if not np.all(np.isfinite(H)):
         raise _pole_error()
     return H
+
+
+def lightly_damped_system(n_states: int, p: int = 6, m: int = 6, *,
+                          zeta: float = 0.005, f_min: float = 1.0,
+                          f_max: float = 1e3, seed: int = 0):
+    """A seeded, dense, lightly damped test system (benchmarks and tests).
+
+    ``n_states / 2`` modes with natural frequencies log-spaced from
+    ``f_min`` to ``f_max`` [Hz] and damping ratio ``zeta``, written as
+    normal 2x2 blocks ``[[-zeta wn, wd], [-wd, -zeta wn]]`` and then hidden
+    by a dense similarity ``S = Q1 diag(logspace(0, 1)) Q2`` (``Q1, Q2``
+    random orthogonal, ``cond(S) = 10``), so that ``A`` is a full matrix
+    but the problem stays well conditioned. ``B``, ``C``, ``D`` are
+    standard normal.
+
+    Parameters
+    ----------
+    n_states : int
+        Number of states, even, >= 2.
+    p, m : int
+        Numbers of outputs and inputs, >= 1.
+    zeta : float
+        Modal damping ratio [-], in (0, 1).
+    f_min, f_max : float
+        Lowest and highest natural frequency [Hz], ``0 < f_min <= f_max``.
+    seed : int
+        Seed of ``np.random.default_rng``.
+
+    Returns
+    -------
+    control.StateSpace
+
+    Raises
+    ------
+    ValueError
+        If ``n_states`` is odd or < 2, ``p`` or ``m`` < 1, ``zeta`` not in
+        (0, 1), or the frequencies are not ordered positive numbers.
+    TypeError
+        If the sizes or the seed are not integers.
+    """
+    import control as ct
+
+    from ._validate import as_positive
+
+    for name, val in (("n_states", n_states), ("p", p), ("m", m), ("seed", seed)):
+        if isinstance(val, bool) or not isinstance(val, (int, np.integer)):
+            raise TypeError(f"{name} must be an integer, got {type(val).__name__}")
+    if n_states < 2 or n_states % 2:
+        raise ValueError(f"n_states must be even and >= 2, got {n_states}")
+    if p < 1 or m < 1:
+        raise ValueError(f"p and m must be >= 1, got p={p}, m={m}")
+    zeta = as_positive(zeta, "zeta")
+    if zeta >= 1:
+        raise ValueError(f"zeta must be in (0, 1), got {zeta}")
+    f_min, f_max = as_positive(f_min, "f_min"), as_positive(f_max, "f_max")
+    if f_min > f_max:
+        raise ValueError(f"f_min must be <= f_max, got {f_min} > {f_max}")
+    rng = np.random.default_rng(seed)
+    k = n_states // 2
+    wn = 2 * np.pi * np.logspace(np.log10(f_min), np.log10(f_max), k)
+    A = np.zeros((n_states, n_states))
+    for i, wi in enumerate(wn):
+        s, c = -zeta * wi, wi * np.sqrt(1 - zeta ** 2)
+        A[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[s, c], [-c, s]]
+    Q1 = np.linalg.qr(rng.standard_normal((n_states, n_states)))[0]
+    Q2 = np.linalg.qr(rng.standard_normal((n_states, n_states)))[0]
+    S = Q1 @ np.diag(np.logspace(0, 1, n_states)) @ Q2
+    Si = np.linalg.inv(S)
+    return ct.ss(S @ A @ Si, S @ rng.standard_normal((n_states, m)),
+                 rng.standard_normal((p, n_states)) @ Si,
+                 rng.standard_normal((p, m)))

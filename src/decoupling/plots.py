@@ -27,6 +27,7 @@ __all__ = [
     "manipulator_3d",
     "response_panels",
     "diag_offdiag_bode",
+    "stewart_geometry",
 ]
 
 #: Axis labels with units.

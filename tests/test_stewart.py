@@ -1,0 +1,251 @@
+"""The drone Stewart platform (report section 5) against the report's numbers
+and against physics."""
+import matplotlib
+
+matplotlib.use("Agg")
+
+import control as ct  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import scipy.linalg  # noqa: E402
+from numpy.testing import assert_allclose  # noqa: E402
+
+from decoupling import (decouple, design, freqresp, metrics, plants,  # noqa: E402
+                        plots, report)
+from decoupling._lti import transform  # noqa: E402
+
+# The report's printed tables (section 5)
+TABLE_5_1 = np.array([
+    [0.811, 0.0, 0.584, -0.018, -0.008, 0.025],
+    [-0.406, -0.703, 0.584, -0.016, -0.012, -0.025],
+    [-0.406, 0.703, 0.584, 0.016, -0.012, 0.025],
+    [0.811, 0.0, 0.584, 0.018, -0.008, -0.025],
+    [-0.406, -0.703, 0.584, 0.002, 0.019, 0.025],
+    [-0.406, 0.703, 0.584, -0.002, 0.019, -0.025]])
+TABLE_5_2 = np.array([
+    [4.4, -2.1, -2.1, 4.4, -2.4, -2.4],
+    [-0.2, -3.9, 3.9, 0.2, -3.8, 3.8],
+    [3.4, 3.4, 3.4, 3.4, 3.4, 3.4],
+    [-367.1, -323.8, 323.8, 367.1, 43.3, -43.3],
+    [-162.0, -237.0, -237.0, -162.0, 398.9, 398.9],
+    [220.6, -220.6, 220.6, -220.6, 220.6, -220.6]])
+TABLE_5_4_U = np.array([
+    [-0.005, 7e-06, 6e-11, -3e-06, -1, 0.1],
+    [-7e-06, -0.005, -9e-09, -5e-09, -0.1, -1],
+    [4e-08, -2e-10, -6e-11, -1, 3e-06, -3e-07],
+    [-0.002, -1, -5e-06, 2e-10, 0.0006, 0.005],
+    [1, -0.002, -1e-08, 2e-08, -0.005, 0.0006],
+    [-4e-09, 5e-06, -1, 6e-11, -2e-09, -1e-08]])
+TABLE_5_5_V = np.array([
+    [-0.2, 0.5, -0.4, -0.4, -0.6, -0.2],
+    [-0.3, 0.5, 0.4, -0.4, 0.5, 0.3],
+    [-0.3, -0.5, -0.4, -0.4, 0.4, -0.4],
+    [-0.2, -0.5, 0.4, -0.4, -0.5, 0.3],
+    [0.6, -0.06, -0.4, -0.4, 0.1, 0.6],
+    [0.6, 0.06, 0.4, -0.4, -0.006, -0.6]])
+WC_DEC = 2 * np.pi * 30   # decoupling frequency [rad/s]
+WC = 2 * np.pi * 80       # crossover [rad/s]
+W0 = 2 * np.pi * 0.1      # controller pole [rad/s]
+NAMES_A = ["Ax", "Ay", "Az", "Arx", "Ary", "Arz"]
+NAMES_F = [f"F{i}" for i in range(1, 7)]
+NAMES_D = ["Dwx", "Dwy", "Dwz", "Rwx", "Rwy", "Rwz"]
+
+
+@pytest.fixture(scope="module")
+def setup():
+    G = plants.stewart_platform(disturbances=True)
+    Gu = plants.stewart_platform()
+    J = plants.stewart_jacobian()
+    Gx = decouple.jacobian_decoupled_plant(Gu, None, J)
+    U, S, V = decouple.svd_decoupling(Gu, WC_DEC)
+    Gsvd = decouple.svd_decoupled_plant(Gu, U, V)
+    K_cen = design.diagonal_controller(Gx, WC, W0)
+    K_svd = design.diagonal_controller(Gsvd, WC, W0)
+    meas = [n + "_m" for n in NAMES_A]
+    G_full = transform(G, np.vstack([np.eye(6), np.eye(6)]), outputs=NAMES_A + meas)
+    G_cen = design.close_loop(G_full, design.jacobian_controller(
+        K_cen, None, J, inputs=meas, outputs=NAMES_F))
+    G_svd = design.close_loop(G_full, design.svd_controller(
+        K_svd, U, V, inputs=meas, outputs=NAMES_F))
+    return dict(G=G, Gu=Gu, J=J, Gx=Gx, U=U, S=S, V=V, Gsvd=Gsvd, K_cen=K_cen,
+                K_svd=K_svd, G_cen=G_cen, G_svd=G_svd)
+
+
+# --- plant size and names ------------------------------------------------
+def test_plant_size_and_names(setup):
+    G, Gu = setup["G"], setup["Gu"]
+    assert (G.noutputs, G.ninputs, G.nstates) == (6, 12, 12)
+    assert list(G.input_labels) == NAMES_D + NAMES_F
+    assert list(G.output_labels) == NAMES_A
+    assert (Gu.noutputs, Gu.ninputs, Gu.nstates) == (6, 6, 12)
+    assert list(Gu.input_labels) == NAMES_F
+    assert list(Gu.output_labels) == NAMES_A
+    # the actuator-to-sensor plant is minimal: the report's 12 extra states
+    # are not in G_u
+    assert ct.minreal(Gu, verbose=False).nstates == 12
+
+
+def test_disturbance_plant_contains_actuator_plant(setup):
+    w = 2 * np.pi * np.array([1.0, 10.0, 30.0])
+    assert_allclose(freqresp(setup["G"][:, list(range(6, 12))], w),
+                    freqresp(setup["Gu"], w), rtol=1e-12, atol=1e-12)
+
+
+def test_six_lightly_damped_modes(setup):
+    p = np.linalg.eigvals(setup["Gu"].A)
+    assert np.all(p.real < 0)
+    f = np.abs(p) / (2 * np.pi)
+    assert 7 < f.min() and f.max() < 16     # suspension modes [Hz]
+    assert np.all(-p.real / np.abs(p) < 0.01)
+
+
+# --- Table 5.1 --------------------------------------------------------------
+def test_jacobian_table_5_1(setup):
+    res = report.compare(setup["J"], TABLE_5_1, decimals=3)
+    assert res["ok"], res["text"]
+
+
+def test_jacobian_rows_from_geometry(setup):
+    """Independent derivation: rows [s_i, b_i x s_i] of the model facts."""
+    P = plants.STEWART_PARAMETERS
+    s = P["b"] - P["a"]
+    s = s / np.linalg.norm(s, axis=1, keepdims=True)
+    assert_allclose(setup["J"], np.hstack([s, np.cross(P["b"], s)]), atol=1e-14)
+    assert_allclose(np.linalg.norm(P["b"] - P["a"], axis=1), 0.0215745491, atol=1e-9)
+    # legs (1,4), (2,5), (3,6) are parallel
+    for i, j in [(0, 3), (1, 4), (2, 5)]:
+        assert_allclose(np.cross(s[i], s[j]), 0.0, atol=1e-6)
+
+
+def test_high_frequency_gain_is_mass_matrix(setup):
+    """Sensor at the CoM: G_x(inf) = M^-1 exactly, so it is diagonal."""
+    M = plants.stewart_model().M
+    assert_allclose(setup["Gx"].D, np.linalg.inv(M), rtol=1e-9, atol=1e-9)
+
+
+# --- Table 5.2 / 5.3 --------------------------------------------------------
+def test_table_5_2_is_the_real_part_to_every_printed_digit(setup):
+    H = freqresp(setup["Gu"], WC_DEC)[0]
+    res = report.compare(H.real, TABLE_5_2, decimals=1)
+    assert res["ok"], res["text"]
+
+
+def test_table_5_2_is_not_the_real_approximation(setup):
+    """The report's slip: the ALIGN approximation prints 399.0, not 398.9."""
+    H = freqresp(setup["Gu"], WC_DEC)[0]
+    H1 = decouple.real_approximation(H)
+    assert not report.compare(H1, TABLE_5_2, decimals=1)["ok"]
+    assert round(H1[4, 4], 1) == 399.0 and round(H.real[4, 4], 1) == 398.9
+    # ...but it is close, and nearly real already
+    assert np.abs(H.imag).max() < 0.01 * np.abs(H).max()
+
+
+# --- Tables 5.4 / 5.5 -------------------------------------------------------
+def test_svd_distinct_columns_match_report(setup):
+    U, V = setup["U"], setup["V"]
+    assert report.compare(U[:, 2:4], TABLE_5_4_U[:, 2:4], decimals=3,
+                          up_to_column_signs=True)["ok"]
+    assert report.compare(V[:, :4], TABLE_5_5_V[:, :4], sig=1,
+                          up_to_column_signs=True)["ok"]
+
+
+def test_svd_repeated_singular_values_and_subspaces(setup):
+    U, S, V = setup["U"], setup["S"], setup["V"]
+    assert abs(S[4] - S[5]) < 1e-5 * S[4]        # exactly repeated (symmetry)
+    assert abs(S[0] - S[1]) < 1e-4 * S[0]        # nearly repeated
+    for M, R, cols, tol_deg in [(U, TABLE_5_4_U, [0, 1], 0.1),
+                                (U, TABLE_5_4_U, [4, 5], 0.1),
+                                (V, TABLE_5_5_V, [4, 5], 6.0)]:
+        ang = np.degrees(scipy.linalg.subspace_angles(M[:, cols], R[:, cols]))
+        assert ang.max() < tol_deg
+
+
+def test_svd_sign_convention(setup):
+    V = setup["V"]
+    for j in range(6):
+        assert V[np.argmax(np.abs(V[:, j])), j] > 0
+
+
+# --- decoupling quality -------------------------------------------------------
+def test_decoupling_quality(setup):
+    Hs = freqresp(setup["Gsvd"], WC_DEC)
+    assert metrics.gershgorin_radii(Hs).max() < 0.01        # decoupled at 30 Hz
+    Hu = freqresp(setup["Gu"], 2 * np.pi * np.array([1.0, 30.0, 100.0]))
+    assert metrics.gershgorin_radii(Hu).min() > 1            # coupled
+    Hx = freqresp(setup["Gx"], 2 * np.pi * np.array([1.0, 80.0]))
+    rn = metrics.rga_number(Hx)
+    assert rn[0] > 0.1 and rn[1] < 1e-3                      # coupled at low f only
+
+
+# --- controllers and closed loops ----------------------------------------------
+def test_loop_gains_cross_over_at_80_hz(setup):
+    for P, K in [(setup["Gx"], setup["K_cen"]), (setup["Gsvd"], setup["K_svd"])]:
+        L = freqresp(design.loop_gain(P, K), WC)[0]
+        assert_allclose(np.abs(np.diagonal(L)), 1.0, rtol=1e-9)
+
+
+def test_both_closed_loops_are_stable(setup):
+    for key in ("G_cen", "G_svd"):
+        Gcl = setup[key]
+        assert Gcl.nstates == 18
+        assert np.all(np.linalg.eigvals(Gcl.A).real < 0)
+        assert list(Gcl.input_labels) == NAMES_D
+        assert list(Gcl.output_labels) == NAMES_A
+
+
+def test_closed_loop_matches_report_feedback_formula(setup):
+    """MATLAB feedback(G, pinv(J')*K_cen, 7:12, 1:6) with negative sign, by
+    hand: T = (I + Gu Kf)^-1 Gd."""
+    w = 2 * np.pi * np.array([0.5, 5.0, 50.0])
+    Gd = freqresp(setup["G"][:, list(range(6))], w)
+    Gu = freqresp(setup["Gu"], w)
+    Kf = np.linalg.inv(setup["J"].T)[None] @ freqresp(setup["K_cen"], w)
+    T = np.linalg.solve(np.eye(6)[None] + Gu @ Kf, Gd)
+    assert_allclose(freqresp(setup["G_cen"], w), T, rtol=1e-8, atol=1e-10)
+
+
+def test_transmissibility_tends_to_one_at_low_frequency(setup):
+    w = 2 * np.pi * np.array([1e-3])
+    for key in ("G_cen", "G_svd"):
+        T = freqresp(setup[key], w)[0]
+        assert_allclose(T, np.eye(6), atol=1e-4)
+    T_ol = freqresp(setup["G"][:, list(range(6))], w)[0]
+    assert_allclose(T_ol, np.eye(6), atol=1e-4)
+
+
+def test_transmissibility_reduced_around_the_modes(setup):
+    w = 2 * np.pi * np.array([10.0, 30.0])
+    T_ol = np.abs(np.diagonal(freqresp(setup["G"][:, list(range(6))], w), axis1=1, axis2=2))
+    for key in ("G_cen", "G_svd"):
+        T = np.abs(np.diagonal(freqresp(setup[key], w), axis1=1, axis2=2))
+        assert np.all(T < 0.5 * T_ol)
+
+
+# --- geometry plot and bad input -------------------------------------------------
+def test_stewart_geometry_plot():
+    fig = plots.stewart_geometry()
+    ax = fig.axes[0]
+    assert ax.name == "3d" and ax.get_xlabel() and ax.get_zlabel()
+    plt.close(fig)
+    fig = plt.figure()
+    ax3 = fig.add_subplot(projection="3d")
+    assert plots.stewart_geometry(ax=ax3) is fig
+    plt.close(fig)
+
+
+def test_stewart_geometry_bad_input():
+    with pytest.raises(TypeError, match="model"):
+        plots.stewart_geometry(model=plants.gravimeter_model())
+    with pytest.raises(ValueError, match="spring_bottom_z"):
+        plots.stewart_geometry(spring_bottom_z=0.01)
+    plt.close("all")
+
+
+def test_stewart_bad_parameters():
+    with pytest.raises(TypeError, match="unknown"):
+        plants.stewart_platform(mass=1.0)
+    with pytest.raises(TypeError, match="disturbances"):
+        plants.stewart_platform(disturbances="yes")
+    with pytest.raises(ValueError, match="inertia"):
+        plants.stewart_platform(inertia=(1e-5, -1e-5, 1e-5))

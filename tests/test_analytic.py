@@ -247,11 +247,12 @@ def test_stiffness_tables_corrected():
 
 
 def test_table_markdown_states_agreement():
-    md = an.table_markdown("2.5")
-    assert md.count("agrees") == 2 and "NOT" not in md
+    assert an.table_agreement("2.5").count("agrees") == 2
+    assert "NOT" not in an.table_agreement("2.5")
+    txt = an.table_agreement("2.6")
+    assert "agrees" in txt and "does NOT agree" in txt
     md = an.table_markdown("2.6")
-    assert "agrees" in md and "does NOT agree" in md
-    assert "16912.5" in md and "7500" in md
+    assert "16912.5" in md and "7500" in md and md.count("\n") == 8
 
 
 # ----------------------------------------------------------------------

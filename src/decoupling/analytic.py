@@ -75,6 +75,7 @@ __all__ = [
     "sensor_jacobian",
     "stiffness_centre",
     "diagonal_conditions",
+    "solutions_latex",
     "length_degree",
     "parameters",
     "evaluate",
@@ -87,6 +88,7 @@ __all__ = [
     "REPORT_TABLES",
     "report_table",
     "table_markdown",
+    "table_agreement",
     "equation_markdown",
 ]
 
@@ -582,6 +584,39 @@ def diagonal_conditions(equal_struts: bool = True):
     }
 
 
+def solutions_latex(solutions) -> str:
+    """LaTeX of a list of :func:`sympy.solve` solutions (dicts).
+
+    Parameters
+    ----------
+    solutions : list of dict
+        E.g. ``diagonal_conditions()["both"]``.
+
+    Returns
+    -------
+    str
+        ``\\{p_x = 0, ...\\}`` per solution, joined by commas;
+        ``\\varnothing`` for no solution.
+
+    Raises
+    ------
+    TypeError
+        If ``solutions`` is not a list of dicts.
+    """
+    if not isinstance(solutions, (list, tuple)) or \
+            not all(isinstance(s, dict) for s in solutions):
+        raise TypeError("solutions must be a list of dicts, as sympy.solve(..., "
+                        "dict=True) returns them")
+    if not solutions:
+        return r"\varnothing"
+    parts = []
+    for sol in solutions:
+        inner = r",\ ".join(f"{sp.latex(k)} = {sp.latex(v)}"
+                            for k, v in sorted(sol.items(), key=lambda kv: str(kv[0])))
+        parts.append(r"\left\{" + inner + r"\right\}")
+    return r",\ ".join(parts)
+
+
 def length_degree(expr):
     """Degree of an expression under a change of the unit of length.
 
@@ -969,11 +1004,40 @@ def report_table(number: str, **params) -> dict:
             "derived": evaluate(derived, **params)}
 
 
-def table_markdown(number: str, *, decimals: int = 1, **params) -> str:
-    """A report table beside its recomputations, as Markdown.
+def table_markdown(number: str, **params) -> str:
+    """A report table beside its recomputations, as one Markdown table.
 
-    One row per matrix entry would be long; the three matrices are rows of
-    one table instead: printed, the report's formulas, the energies.
+    One row per entry of the upper triangle (the matrices are symmetric),
+    three columns: printed, the report's formulas recomputed, the energies.
+
+    Parameters
+    ----------
+    number : str
+        See :func:`report_table`.
+    **params : float
+        See :func:`parameters`.
+
+    Returns
+    -------
+    str
+        A Markdown table (nothing else, so that it fits a ``{table}``
+        directive); :func:`table_agreement` gives the sentence.
+    """
+    from .report import fmt_number
+
+    t = report_table(number, **params)
+    lines = ["| entry | report (printed) | report's formula, recomputed | "
+             "from the energies |", "|---|---:|---:|---:|"]
+    for i in range(3):
+        for j in range(i, 3):
+            lines.append(f"| ({i + 1},{j + 1}) | {fmt_number(t['printed'][i, j], 6)} | "
+                         f"{fmt_number(t['reproduced'][i, j], 6)} | "
+                         f"{fmt_number(t['derived'][i, j], 6)} |")
+    return "\n".join(lines) + "\n"
+
+
+def table_agreement(number: str, *, decimals: int = 1, **params) -> str:
+    """How the recomputations of a report table agree with it, in words.
 
     Parameters
     ----------
@@ -987,27 +1051,19 @@ def table_markdown(number: str, *, decimals: int = 1, **params) -> str:
     Returns
     -------
     str
-        A Markdown table with columns "entry" (row, column) and the three
-        versions, then a sentence on each agreement.
+        One Markdown sentence (from :func:`decoupling.report.compare`).
     """
-    from .report import compare, fmt_number
+    from .report import compare
 
     t = report_table(number, **params)
-    lines = ["| entry | report (printed) | report's formula, recomputed | "
-             "from the energies |", "|---|---:|---:|---:|"]
-    for i in range(3):
-        for j in range(i, 3):
-            lines.append(f"| ({i + 1},{j + 1}) | {fmt_number(t['printed'][i, j], 6)} | "
-                         f"{fmt_number(t['reproduced'][i, j], 6)} | "
-                         f"{fmt_number(t['derived'][i, j], 6)} |")
     rep = compare(t["reproduced"], t["printed"], decimals=decimals)
     der = compare(t["derived"], t["printed"], decimals=decimals)
-    return ("\n".join(lines) + "\n\n*The report's formula, recomputed, "
-            f"{rep['text']}; the matrix from the energies {der['text']}.* "
-            "(Symmetric matrices: the upper triangle is shown.)\n")
+    return (f"*Table {number}: the report's formula, recomputed, {rep['text']}; "
+            f"the matrix from the energies {der['text']}.*\n")
 
 
-def equation_markdown(lhs: str, rhs, label: str | None = None) -> str:
+def equation_markdown(lhs: str, rhs, label: str | None = None, *,
+                      relation: str = "=") -> str:
     """A display equation ``lhs = latex(rhs)`` as MyST Markdown.
 
     Parameters
@@ -1020,13 +1076,23 @@ def equation_markdown(lhs: str, rhs, label: str | None = None) -> str:
     label : str, optional
         Equation label (MyST ``$$ ... $$ (label)``), cite with
         ``{eq}`label```.
+    relation : str
+        LaTeX of the relation between the sides (``"="``, ``r"\\iff"``...).
 
     Returns
     -------
     str
+
+    Raises
+    ------
+    TypeError
+        If ``lhs`` or ``relation`` is not a string.
     """
     if not isinstance(lhs, str):
         raise TypeError(f"lhs must be a LaTeX string, got {type(lhs).__name__}")
+    if not isinstance(relation, str):
+        raise TypeError(f"relation must be a LaTeX string, got "
+                        f"{type(relation).__name__}")
     body = rhs if isinstance(rhs, str) else sp.latex(rhs, mat_delim="[")
     tail = f" ({label})" if label else ""
-    return f"$$\n{lhs} = {body}\n$${tail}\n"
+    return f"$$\n{lhs} {relation} {body}\n$${tail}\n"

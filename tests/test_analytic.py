@@ -285,3 +285,18 @@ def test_bad_inputs():
         an.report_pipeline(sp.eye(3), sp.eye(3), sp.eye(3), sp.zeros(3, 3), sp.eye(3))
     with pytest.raises(TypeError, match="expr"):
         an.length_degree(1.0)
+
+
+def test_display_helpers():
+    md = an.equation_markdown("K", an.stiffness_matrix("K"), "eq-x")
+    assert md.startswith("$$\n") and md.rstrip().endswith("$$ (eq-x)")
+    assert r"2 k l_{a}^{2}" in md
+    sols = an.diagonal_conditions()["both"]
+    txt = an.solutions_latex(sols)
+    assert "h_{a} = 0" in txt and "p_{x} = 0" in txt
+    assert an.solutions_latex([]) == r"\varnothing"
+    assert r"\iff" in an.equation_markdown("A", "B", relation=r"\iff")
+    with pytest.raises(TypeError, match="solutions"):
+        an.solutions_latex("x = 0")
+    with pytest.raises(TypeError, match="lhs"):
+        an.equation_markdown(S.k, S.k)

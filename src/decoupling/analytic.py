@@ -1074,8 +1074,8 @@ def equation_markdown(lhs: str, rhs, label: str | None = None, *,
         Right-hand side; sympy objects go through :func:`sympy.latex`
         (matrices with square brackets).
     label : str, optional
-        Equation label (MyST ``$$ ... $$ (label)``), cite with
-        ``{eq}`label```.
+        Equation label (MyST ``$$ ... $$ (label)``), cited with the MyST
+        ``eq`` role.
     relation : str
         LaTeX of the relation between the sides (``"="``, ``r"\\iff"``...).
 

@@ -11,12 +11,13 @@ analytic    sympy derivations of the gravimeter (report section 2)
 plots       figures of the book
 schematics  model drawings and control block diagrams, drawn from code
 report      the report's printed numbers beside the recomputed ones
+sweep       decoupling quality of the gravimeter over actuator positions
 freqresp    fast frequency responses ``(N, p, m)``
 """
 from . import (analytic, decouple, design, kinematics, metrics, plants, plots,
-               report, schematics)
+               report, schematics, sweep)
 from ._freqresp import evalfr, freqresp
 
 __all__ = ["plants", "kinematics", "decouple", "metrics", "design", "analytic",
-           "plots", "schematics", "report", "freqresp", "evalfr"]
+           "plots", "schematics", "report", "sweep", "freqresp", "evalfr"]
 __version__ = "0.1.0"

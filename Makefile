@@ -14,12 +14,14 @@ $(STAMP): requirements.txt pyproject.toml
 
 ## book: build the static HTML site into _build/html, executing every notebook
 book: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/jupyter-book build . --builder html -W --keep-going
+	$(BIN)/jupyter-book build . --builder html -W --keep-going
 
-## test: unit tests, then every notebook of book/ under nbval
+## test: unit tests (with the browser test of the built site), then every
+## notebook of book/ under nbval; builds the site first if it is missing
 test: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest tests
-	MPLBACKEND=Agg $(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book
+	test -f _build/html/index.html || $(MAKE) book
+	$(BIN)/python -m pytest tests
+	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book
 
 ## lab: open the notebooks interactively in JupyterLab
 lab: $(STAMP)

@@ -15,6 +15,9 @@ exclude_patterns:
   - src
   - tools
   - .ci
+  - .pytest_cache
+  - .hypothesis
+  - "**/.pytest_cache"
 
 execute:
   execute_notebooks: force
@@ -61,7 +64,8 @@ sphinx:
     numfig_secnum_depth: 1
     math_numfig: true
     math_eqref_format: "({number})"
-    mathjax_path: "mathjax/MathJax.js?config=TeX-AMS-MML_HTMLorMML"
+    # MathJax 3, shipped with the site (see book/_ext/local_mathjax.py)
+    mathjax_path: "mathjax/tex-chtml.js"
     nb_merge_streams: true
     autodoc_member_order: bysource
     autodoc_typehints: none

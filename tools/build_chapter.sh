@@ -15,5 +15,5 @@ parts:
     chapters:
       - file: book/$name
 EOT
-MPLBACKEND=Agg .venv/bin/jupyter-book build . --toc "$toc" --path-output "/tmp/build_$name" -W --keep-going
+.venv/bin/jupyter-book build . --toc "$toc" --path-output "/tmp/build_$name" -W --keep-going
 rm -f "$toc"

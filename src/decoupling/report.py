@@ -11,7 +11,7 @@ import numpy as np
 from ._validate import as_array
 
 __all__ = ["fmt_number", "matrix_markdown", "compare", "comparison_markdown",
-           "Agreement"]
+           "comparison_table", "Agreement"]
 
 
 def fmt_number(x, sig: int = 3) -> str:
@@ -127,3 +127,42 @@ def comparison_markdown(computed, reported, *, sig=3, **kw) -> str:
     return ("**Report**\n\n" + matrix_markdown(reported, sig=sig) +
             "\n**This book**\n\n" + matrix_markdown(res["computed"], sig=sig) +
             f"\n*The recomputed matrix {res['text']}.*\n")
+
+
+def comparison_table(computed, reported, *, sig=3, **kw):
+    """ONE Markdown table, the report's columns then ours, and the agreement.
+
+    Unlike :func:`comparison_markdown` the result holds a single table, so it
+    can sit inside a numbered ``{table}`` directive (glue the table, put the
+    agreement sentence in the caption or the prose).
+
+    Parameters
+    ----------
+    computed, reported : array_like, shape (p, m)
+    sig : int
+        Significant digits of our values.
+    **kw
+        Passed to :func:`compare` (``decimals`` or ``sig_report``,
+        ``up_to_column_signs``).
+
+    Returns
+    -------
+    table : str
+        Markdown table with columns ``report 1..m`` and ``book 1..m``.
+    agreement : Agreement
+        See :func:`compare`.
+    """
+    if "sig_report" in kw:
+        kw["sig"] = kw.pop("sig_report")
+    res = compare(computed, reported, **kw)
+    R = np.atleast_2d(np.asarray(reported, dtype=float))
+    C = res["computed"]
+    m = R.shape[1]
+    head = "|" + "|".join(f" report {j + 1} " for j in range(m)) + "| |" + \
+        "|".join(f" book {j + 1} " for j in range(m)) + "|"
+    sep = "|" + "|".join("---:" for _ in range(2 * m + 1)) + "|"
+    rows = [head, sep]
+    for i in range(R.shape[0]):
+        rows.append("|" + "|".join(f" {fmt_number(v, 4)} " for v in R[i]) + "| |" +
+                    "|".join(f" {fmt_number(v, sig)} " for v in C[i]) + "|")
+    return "\n".join(rows) + "\n", res

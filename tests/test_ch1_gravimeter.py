@@ -297,4 +297,4 @@ def test_gravimeter_frames_merge_when_coincident():
 def test_strut_labels_carry_the_values():
     fig = schematics.strut(c=500.0)
     texts = " ".join(t.get_text() for t in fig.axes[0].texts)
-    assert "500 N/(m/s)" in texts and "1.5e+04 N/m" in texts
+    assert "500 N/(m/s)" in texts and "15000 N/m" in texts

@@ -684,13 +684,19 @@ def _strut_symbol(ax, p_ground, p_body, *, scale=1.0, label=None,
     ax.plot(*np.array([pg]).T, "o", ms=3.5, mfc="white", mec="k", zorder=5)
     ax.plot(*np.array([pb]).T, "o", ms=3.5, mfc="white", mec="k", zorder=5)
     if annotate:
+        # labels outside the strut, with leader lines: the spring's on its
+        # side, the actuator's and the damper's on the other side
         mid = (e0 + e1) / 2
-        ax.text(*(mid + 2.0 * gap * nrm), k or "$k$", fontsize=fontsize,
-                ha="center", va="center")
-        ax.text(*(mid + 0.45 * gap * nrm + 0.02 * t), c or "$c$",
-                fontsize=fontsize, ha="center", va="center")
-        ax.text(*(mid - 2.0 * gap * nrm), label or "$F$", fontsize=fontsize,
-                ha="center", va="center", color="C3")
+        for text, anchor, out, dy, color in (
+                (k or "$k$", mid + gap * nrm, nrm, 0.0, "k"),
+                (label or "$F$", mid - gap * nrm, -nrm, 0.15 * L, "C3"),
+                (c or "$c$", mid, -nrm, -0.15 * L, "k")):
+            at = mid + 3.0 * gap * out + dy * t
+            ha = "center" if abs(out[0]) < 1e-9 else ("left" if out[0] > 0 else "right")
+            ax.annotate(text, xy=anchor, xytext=at, fontsize=fontsize,
+                        color=color, va="center", ha=ha,
+                        arrowprops=dict(arrowstyle="-", color="0.5", lw=0.6,
+                                        shrinkA=2, shrinkB=0))
     elif label:
         ax.text(*((e0 + e1) / 2 - 2.6 * gap * nrm), label, fontsize=fontsize,
                 ha="center", va="center", color="C3")
@@ -888,21 +894,21 @@ def strut(*, ax=None, **overrides):
 
     p = plants.gravimeter_parameters(**overrides)
     if ax is None:
-        fig, ax = plt.subplots(figsize=(3.6, 3.6))
+        fig, ax = plt.subplots(figsize=(5.0, 3.2))
     else:
         fig = ax.figure
     L = 1.0
     _strut_symbol(ax, (0.0, 0.0), (0.0, L), scale=2.6, annotate=True,
-                  fontsize=9, k=f"$k$ = {p['k']:.4g} N/m",
+                  fontsize=9, k=f"$k$ = {p['k']:.6g} N/m",
                   c=f"$c$ = {p['c']:.4g} N/(m/s)", label=r"$F_i$")
     _ground(ax, (0.0, 0.0), (0.0, 1.0), length=0.7)
     ax.plot([-0.35, 0.35], [L, L], color="0.4", lw=4, solid_capstyle="butt")
     ax.text(0.0, L + 0.06, "body", ha="center", va="bottom", fontsize=8)
     ax.text(0.0, -0.09, "ground", ha="center", va="top", fontsize=8)
-    ax.text(0.42, 0.5 * L, f"rest length\n$d_{{eq}}$ = {p['deq']:.3g} m",
-            fontsize=7, color="0.35", ha="left", va="center")
-    ax.set_xlim(-1.25, 1.25)
-    ax.set_ylim(-0.3, L + 0.25)
+    ax.text(0.0, -0.2, f"rest length $d_{{eq}}$ = {p['deq']:.3g} m",
+            fontsize=7, color="0.35", ha="center", va="top")
+    ax.set_xlim(-1.6, 1.6)
+    ax.set_ylim(-0.38, L + 0.25)
     ax.set_aspect("equal")
     ax.axis("off")
     return fig

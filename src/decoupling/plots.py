@@ -28,6 +28,8 @@ __all__ = [
     "response_panels",
     "diag_offdiag_bode",
     "stewart_geometry",
+    "placement_map",
+    "placement_detail",
 ]
 
 #: Axis labels with units.
@@ -777,4 +779,150 @@ def stewart_geometry(model=None, *, spring_bottom_z=None, ax=None,
         ax.plot(*line.T, color="C7", lw=1.1,
                 label="3-axis springs" if k == 0 else None)
     ax.legend(loc="upper left", fontsize=7)
+    return fig
+
+
+def placement_map(pmap, *, fig=None, floor=1e-10, points=None):
+    """Heat maps of the decoupling quality over the actuator positions.
+
+    Two rows (RGA-number at the crossover; largest Gershgorin radius over
+    the band) by two columns (Jacobian; SVD decoupling), logarithmic colour
+    scales shared along each row. The Gershgorin maps carry the contour
+    ``radius = 1`` (diagonal dominance over the whole band inside it); the
+    Jacobian maps the dashed locus ``pmap.tuning = 1`` where the uncoupled
+    rotation and x modes have the same frequency; the dotted line is the
+    body's edge ``la = l/2``; masked (degenerate) geometries are hatched.
+
+    Parameters
+    ----------
+    pmap : decoupling.sweep.PlacementMap
+        From :func:`decoupling.sweep.placement_map`.
+    floor : float
+        Values below ``floor`` (perfect decoupling, round-off) are drawn in
+        the lowest colour; the colour bar says so.
+    points : dict of str -> (la, ha), optional
+        Geometries to mark [m]; default the report's nominal, "moved
+        actuators" (section 1.11) and combined-decoupling (1.12.3) points.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+
+    from . import sweep
+
+    floor = float(floor)
+    if not floor > 0:
+        raise ValueError(f"floor must be > 0, got {floor}")
+    if points is None:
+        points = {"nominal (1.2)": sweep.NOMINAL,
+                  "moved actuators (1.11)": sweep.MOVED,
+                  "combined decoupling (1.12.3)": sweep.COMBINED}
+    if fig is None:
+        fig = plt.figure(figsize=(9.5, 7.4))
+    axes = fig.subplots(2, 2, sharex=True, sharey=True)
+    rows = [("rga", f"RGA-number at {pmap.fc:g} Hz [-]"),
+            ("gershgorin", f"max Gershgorin radius, {pmap.f[0]:g}-"
+                           f"{pmap.f[-1]:g} Hz [-]")]
+    cols = [("jacobian", "Jacobian decoupling"), ("svd", "SVD decoupling")]
+    markers = ["*", "D", "o", "s", "^"]
+    l_half = pmap.parameters.get("l", 1.0) / 2
+    for r, (metric, label) in enumerate(rows):
+        data = [np.ma.masked_invalid(getattr(pmap, f"{metric}_{c}"))
+                for c, _ in cols]
+        vmax = max(float(d.max()) for d in data)
+        norm = LogNorm(vmin=floor, vmax=max(vmax, 10 * floor))
+        for c, ((name, title), Z) in enumerate(zip(cols, data)):
+            ax = axes[r, c]
+            cmap = plt.get_cmap("viridis").with_extremes(bad="0.85")
+            mesh = ax.pcolormesh(pmap.la, pmap.ha, np.ma.maximum(Z, floor),
+                                 norm=norm, cmap=cmap, shading="nearest",
+                                 rasterized=True)
+            if np.any(np.ma.getmaskarray(Z)):
+                ax.contourf(pmap.la, pmap.ha,
+                            np.ma.getmaskarray(Z).astype(float), levels=[0.5, 1.5],
+                            colors="none", hatches=["//"])
+            if metric == "gershgorin" and Z.min() < 1 < Z.max():
+                ax.contour(pmap.la, pmap.ha, Z.filled(np.nan), levels=[1.0],
+                           colors="w", linewidths=1.2)
+            ax.axvline(l_half, color="w", ls=":", lw=0.9)
+            if name == "jacobian" and pmap.tuning is not None:
+                ax.contour(pmap.la, pmap.ha, pmap.tuning, levels=[1.0],
+                           colors="C1", linestyles="--", linewidths=1.0)
+            for k, (lab, (x, y)) in enumerate(points.items()):
+                ax.plot(x, y, markers[k % len(markers)], color="C3", mec="w",
+                        ms=9 if k == 0 else 7, label=lab)
+            if r == 0:
+                ax.set_title(title)
+            if r == 1:
+                ax.set_xlabel(r"$l_a$, vertical struts at $x = \pm l_a$ [m]")
+            if c == 0:
+                ax.set_ylabel(r"$h_a$, horizontal strut at $y = -h_a$ [m]")
+            ax.grid(False)
+        cb = fig.colorbar(mesh, ax=list(axes[r]), extend="min", shrink=0.9)
+        cb.set_label(label + f"\n(values < {floor:g} at the floor)", fontsize=8)
+    axes[0, 0].legend(loc="lower right", fontsize=7, framealpha=0.9)
+    return fig
+
+
+def placement_detail(detail, *, pmap=None, fig=None):
+    """One actuator geometry: its drawing and the Gershgorin radii.
+
+    Parameters
+    ----------
+    detail : dict
+        From :func:`decoupling.sweep.geometry_detail`.
+    pmap : decoupling.sweep.PlacementMap, optional
+        If given, a third panel shows its SVD Gershgorin map with the
+        geometry marked.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+    from matplotlib.patches import Rectangle
+
+    from . import plants
+
+    ncol = 3 if pmap is not None else 2
+    if fig is None:
+        fig = plt.figure(figsize=(3.6 * ncol + 1, 3.8))
+    axes = fig.subplots(1, ncol, gridspec_kw={"width_ratios": [1, 1.6] +
+                                              ([1.3] if pmap is not None else [])})
+    p = plants.gravimeter_parameters(la=detail["la"], ha=detail["ha"])
+    model = plants.gravimeter_model(la=detail["la"], ha=detail["ha"])
+    b, s = model.actuator_points, model.actuator_dirs
+    ax = axes[0]
+    ax.add_patch(Rectangle((-p["l"] / 2, -p["h"] / 2), p["l"], p["h"],
+                           fc="0.9", ec="k", lw=1))
+    manipulator_2d(b, a=b - p["deq"] * s, frames={"{M}": [0.0, 0.0]}, ax=ax)
+    sp = model.sensor_points
+    ax.plot(sp[:, 0], sp[:, 1], "^", color="k", ms=7, label="accelerometers")
+    ax.legend(loc="upper right", fontsize=7)
+    ax.set_aspect("equal")
+    ax.set_xlim(-p["l"] / 2 - p["deq"] - 0.15, max(p["l"] / 2, detail["la"]) + 0.15)
+    ax.set_ylim(-p["h"] / 2 - p["deq"] - 0.15, p["h"] / 2 + 0.15)
+    ax.set_title(f"$l_a$ = {detail['la']:.3g} m, $h_a$ = {detail['ha']:.3g} m",
+                 fontsize=8)
+    ax.set_xlabel(LABELS["x"])
+    ax.set_ylabel(LABELS["y"])
+    gershgorin(detail["f"], detail["radii"], ax=axes[1], ylim=(1e-6, 1e3))
+    axes[1].set_title("RGA-number at {:g} Hz: Jacobian {:.2g}, SVD {:.2g}".format(
+        detail["fc"], detail["rga_number"]["Jacobian"],
+        detail["rga_number"]["SVD"]), fontsize=8)
+    if pmap is not None:
+        ax = axes[2]
+        Z = np.ma.maximum(pmap.gershgorin_svd, 1e-6)
+        ax.pcolormesh(pmap.la, pmap.ha, Z, norm=LogNorm(), shading="nearest",
+                      rasterized=True)
+        ax.plot(detail["la"], detail["ha"], "*", color="C3", mec="w", ms=11)
+        ax.set_title("SVD: max Gershgorin radius", fontsize=8)
+        ax.set_xlabel(r"$l_a$ [m]")
+        ax.set_ylabel(r"$h_a$ [m]")
+        ax.grid(False)
+    fig.tight_layout()
     return fig

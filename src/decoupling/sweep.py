@@ -125,7 +125,7 @@ def gravimeter_geometries(la, ha, **overrides) -> Geometries:
         For non-numeric positions or an unknown parameter.
     ValueError
         If ``la`` and ``ha`` differ in shape, are empty or not finite, or
-        ``overrides`` contains ``la``/``ha`` or bad values.
+        ``overrides`` has bad values.
 
     Notes
     -----
@@ -138,10 +138,6 @@ def gravimeter_geometries(la, ha, **overrides) -> Geometries:
     if la.shape != ha.shape:
         raise ValueError(f"la and ha must have the same shape, got {la.shape} "
                          f"and {ha.shape}")
-    clash = sorted({"la", "ha"} & set(overrides))
-    if clash:
-        raise ValueError(f"pass the positions as la/ha arrays, not as "
-                         f"overrides {clash}")
     m00 = plants.gravimeter_model(la=0.0, ha=0.0, **overrides)
     m10 = plants.gravimeter_model(la=1.0, ha=0.0, **overrides)
     m01 = plants.gravimeter_model(la=0.0, ha=1.0, **overrides)
@@ -316,6 +312,10 @@ class PlacementMap:
         Largest Gershgorin radius over ``f`` and the three rows [-].
     reasons : dict of (int, int) -> str
         Why a masked entry ``(i_ha, i_la)`` could not be computed.
+    tuning : ndarray, shape (nha, nla)
+        ``(K_rz,rz / I) / (K_xx / m)``: squared ratio of the uncoupled
+        rotation and x-translation frequencies at {M} [-]; 1 where the two
+        modes that ``ha`` couples are tuned together.
     parameters : dict
         The gravimeter parameters used (with ``la``, ``ha`` nominal).
     """
@@ -329,6 +329,7 @@ class PlacementMap:
     gershgorin_jacobian: np.ma.MaskedArray
     gershgorin_svd: np.ma.MaskedArray
     reasons: dict = field(default_factory=dict)
+    tuning: np.ndarray | None = None
     parameters: dict = field(default_factory=dict)
 
     def at(self, la, ha) -> dict:
@@ -412,8 +413,11 @@ def placement_map(la=None, ha=None, *, f=None, fc: float = 10.0,
     res = {"reasons": all_reasons}
     reasons = {tuple(int(v) for v in np.unravel_index(g, shape)): res["reasons"][g]
                for g in np.flatnonzero(~valid)}
+    geo = gravimeter_geometries(LA.ravel(), HA.ravel(), **overrides)
+    tuning = ((geo.K[:, 2, 2] / geo.M[2, 2]) /
+              (geo.K[:, 0, 0] / geo.M[0, 0])).reshape(shape)
     return PlacementMap(la=la, ha=ha, f=f, fc=fc, reasons=reasons,
-                        parameters=params, **scores)
+                        tuning=tuning, parameters=params, **scores)
 
 
 def geometry_detail(la: float, ha: float, *, f=None, fc: float = 10.0,

@@ -1,0 +1,166 @@
+"""Benchmark: decoupling.freqresp against control.frequency_response.
+
+Run with ``make bench`` (or ``.venv/bin/python benchmarks/bench_freqresp.py``).
+Times, side by side in one run, the package's vectorised ``freqresp`` and
+python-control's ``frequency_response`` (SLICOT TB05AD through slycot, one
+frequency per call), with ``time.perf_counter``, repeats interleaved
+(A, B, A, B, ...) so that a change of machine load hits both, and prints
+the medians and their ratios. Also checks the accuracy of every timed case
+(``max|error| / max|G|``) and times the actuator-placement sweep.
+
+Both methods run with one BLAS thread (``OPENBLAS_NUM_THREADS=1`` etc.,
+set below before numpy is imported, unless already set): on a small shared
+machine, multi-threaded OpenBLAS is slower and far noisier.
+
+Targets (the issue): Stewart plant with ground inputs (12 inputs, 6
+outputs), 1e4 frequencies: >= 5x; lightly damped 300-state 6x6 system,
+1e4 frequencies: >= 10x; cost linear in N; placement sweep (>= 50 x 50
+geometries, 500 frequencies each) < 10 s.
+"""
+import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import platform  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import control as ct  # noqa: E402
+import decoupling  # noqa: E402
+from decoupling import freqresp, plants, sweep  # noqa: E402
+from decoupling._freqresp import lightly_damped_system  # noqa: E402
+
+
+def ct_response(G, w):
+    """python-control's response, (p, m, N) checked, returned as (N, p, m)."""
+    H = np.asarray(ct.frequency_response(G, w).complex)
+    if H.shape != (G.noutputs, G.ninputs, w.size):
+        # python-control squeezes SISO responses; our cases are MIMO
+        raise RuntimeError(f"unexpected python-control shape {H.shape}")
+    return np.moveaxis(H, -1, 0)
+
+
+def interleaved(funcs, repeats):
+    """Median wall time [s] of each callable, repeats interleaved."""
+    times = {name: [] for name in funcs}
+    out = {}
+    for _ in range(repeats):
+        for name, fn in funcs.items():
+            t0 = time.perf_counter()
+            out[name] = fn()
+            times[name].append(time.perf_counter() - t0)
+    return {k: float(np.median(v)) for k, v in times.items()}, out
+
+
+def rel_err(H, R):
+    return float(np.abs(H - R).max() / np.abs(R).max())
+
+
+def case(label, G, w, repeats, target):
+    t, out = interleaved({"ours": lambda: freqresp(G, w),
+                          "ct": lambda: ct_response(G, w)}, repeats)
+    ratio = t["ct"] / t["ours"]
+    err = rel_err(out["ours"], out["ct"])
+    ok = ratio >= target and err <= 1e-9
+    print(f"{label:<46s} {G.nstates:5d} {G.noutputs:2d}x{G.ninputs:<3d} "
+          f"{w.size:7d} {t['ct'] * 1e3:10.1f} {t['ours'] * 1e3:10.2f} "
+          f"{ratio:8.1f}x  (target {target:g}x) {err:9.1e}  "
+          f"{'PASS' if ok else 'FAIL'}")
+    return ok
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="fewer repeats and a smaller scaling table")
+    args = ap.parse_args(argv)
+    rep = 3 if args.quick else 5
+    try:
+        import slycot
+        sly = f"slycot {slycot.__version__}"
+    except ImportError:  # pragma: no cover - the project requires slycot
+        sly = "slycot NOT installed (python-control falls back to solve)"
+    print(f"python {platform.python_version()}, numpy {np.__version__}, "
+          f"control {ct.__version__}, {sly}, decoupling {decoupling.__version__}")
+    print(f"BLAS threads: OPENBLAS_NUM_THREADS={os.environ['OPENBLAS_NUM_THREADS']}; "
+          f"{os.cpu_count()} CPUs; medians of {rep} interleaved repeats\n")
+    t_start = time.perf_counter()
+
+    print("1. Targets")
+    print(f"{'case':<46s} {'n':>5s} {'pxm':5s} {'N':>7s} {'ct [ms]':>10s} "
+          f"{'ours [ms]':>10s} {'ratio':>9s} {'':14s} {'rel.err':>9s}")
+    ok = []
+    w4 = 2 * np.pi * np.logspace(-1, 3, 10_000)
+    ok.append(case("Stewart platform, ground + force inputs",
+                   plants.stewart_platform(disturbances=True), w4, rep, 5))
+    w4l = 2 * np.pi * np.logspace(-1, 4, 10_000)
+    ok.append(case("lightly damped (zeta 0.5%), dense, 300 states",
+                   lightly_damped_system(300, 6, 6), w4l, max(3, rep - 2), 10))
+    ok.append(case("gravimeter, ground + force inputs",
+                   plants.gravimeter(disturbances=True), w4, rep, 1))
+
+    print("\n2. Scaling: time per call [ms] (ratio ct/ours); lightly damped "
+          "dense 6x6 systems")
+    ns = [10, 100, 300, 1000] if args.quick else [10, 30, 100, 300, 1000]
+    Ns = [100, 1_000, 10_000, 100_000]
+    # python-control is timed only where one call costs a few seconds at
+    # most (N * n^2 <= 1e9, and n <= 300 at N = 1e5); nothing is extrapolated
+    ct_budget = 1e9
+    corner = "n \\ N"
+    print(f"{corner:>8s}" + "".join(f"{N:>24d}" for N in Ns))
+    per_freq = {}
+    for n in ns:
+        G = lightly_damped_system(n, 6, 6)
+        cells = []
+        for N in Ns:
+            w = 2 * np.pi * np.logspace(-1, 4, N)
+            funcs = {"ours": lambda: freqresp(G, w)}
+            timed_ct = N * n * n <= ct_budget and not (N >= 1e5 and n > 300)
+            r = 1 if timed_ct and N * n * n > 1e8 else 3
+            if timed_ct:
+                funcs["ct"] = lambda: ct_response(G, w)
+            t, out = interleaved(funcs, r)
+            per_freq[n, N] = t["ours"] / N
+            if timed_ct:
+                err = rel_err(out["ours"], out["ct"])
+                flag = "" if err <= 1e-9 else "!"
+                cells.append(f"{t['ours'] * 1e3:9.2f} ({t['ct'] / t['ours']:6.1f}x){flag}")
+            else:
+                cells.append(f"{t['ours'] * 1e3:9.2f} (  ct n/t)")
+        print(f"{n:>8d}" + "".join(f"{c:>24s}" for c in cells))
+    print("   'ct n/t': python-control not timed (cost budget); '!': error > 1e-9")
+    print("\n   linear cost in N: marginal time per frequency [us], "
+          "(t(N2) - t(N1)) / (N2 - N1), between 1e3-1e4 and 1e4-1e5, and "
+          "their ratio (1 = linear; the difference t(1e2) is the fixed cost "
+          "of the eigendecomposition)")
+    for n in ns:
+        t = {N: per_freq[n, N] * N for N in Ns}
+        a = (t[10_000] - t[1_000]) / 9e3 * 1e6
+        b = (t[100_000] - t[10_000]) / 9e4 * 1e6
+        print(f"   n = {n:5d}: fixed ~{t[100] * 1e3:8.2f} ms, marginal "
+              f"{a:8.3f} us and {b:8.3f} us per frequency, ratio {b / a:5.2f}")
+
+    print("\n3. Actuator-placement sweep (decoupling.sweep.placement_map)")
+    pm_la = np.linspace(0.025, 0.75, 60)
+    pm_ha = np.linspace(-0.85, 0.85, 61)
+    t, out = interleaved({"sweep": lambda: sweep.placement_map(la=pm_la, ha=pm_ha)},
+                         3 if not args.quick else 1)
+    pm = out["sweep"]
+    n_geo = pm.la.size * pm.ha.size
+    ok_sweep = t["sweep"] < 10 and pm.la.size >= 50 and pm.ha.size >= 50
+    ok.append(ok_sweep)
+    print(f"   {pm.ha.size} x {pm.la.size} = {n_geo} geometries x {pm.f.size} "
+          f"frequencies, Jacobian + SVD plants: {t['sweep']:.2f} s "
+          f"(target < 10 s) {'PASS' if ok_sweep else 'FAIL'}")
+
+    print(f"\ntotal benchmark time {time.perf_counter() - t_start:.0f} s; "
+          f"{'all targets met' if all(ok) else 'SOME TARGETS MISSED'}")
+    return 0 if all(ok) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -18,6 +18,9 @@ __all__ = [
     "as_positive",
     "as_nonnegative",
     "as_statespace",
+    "as_int",
+    "as_names",
+    "as_full_rank",
 ]
 
 
@@ -193,3 +196,110 @@ def as_statespace(G, name: str = "G"):
         if not np.all(np.isfinite(getattr(G, part))):
             raise ValueError(f"{name}.{part} contains NaN or inf")
     return G
+
+
+def as_int(x, name: str, *, minimum=None) -> int:
+    """Return an integer (not a bool), optionally ``>= minimum``.
+
+    Raises
+    ------
+    TypeError
+        If ``x`` is not an integer.
+    ValueError
+        If ``x < minimum``.
+    """
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (numbers.Integral,
+                                                              np.integer)):
+        raise TypeError(f"{name} must be an integer, got {_describe(x)}")
+    x = int(x)
+    if minimum is not None and x < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {x}")
+    return x
+
+
+def as_names(names, n: int, name: str):
+    """Return ``names`` as a list of ``n`` strings (``None`` passes through).
+
+    Raises
+    ------
+    TypeError
+        If ``names`` is a single string or holds non-strings.
+    ValueError
+        If it does not hold exactly ``n`` names.
+    """
+    if names is None:
+        return None
+    if isinstance(names, (str, bytes)):
+        raise TypeError(f"{name} must be a list of {n} signal names, got the "
+                        f"single string {names!r}")
+    try:
+        names = list(names)
+    except TypeError:
+        raise TypeError(f"{name} must be a list of {n} signal names, got "
+                        f"{_describe(names)}") from None
+    if not all(isinstance(v, str) for v in names):
+        raise TypeError(f"{name} must hold strings (signal names), got "
+                        f"{[type(v).__name__ for v in names]}")
+    if len(names) != n:
+        raise ValueError(f"{name} must have {n} names, got {len(names)}")
+    return names
+
+
+#: Condition number above which a Jacobian counts as rank deficient.
+SINGULAR_COND = 1e12
+
+
+def as_full_rank(J, name: str, *, rows: str = "strut") -> np.ndarray:
+    """Check that a Jacobian ``J`` (rows: struts or sensors) has full column rank.
+
+    ``pinv(J)`` is then a left inverse of ``J``, as the Jacobian decoupling
+    needs (``pinv(Ja) Ja = I``, ``Jt^T pinv(Jt^T) = I``).
+
+    Parameters
+    ----------
+    J : array_like, shape (n_rows, n)
+    name : str
+        Argument name for the messages.
+    rows : str
+        What a row is ("strut", "sensor"), for the messages.
+
+    Returns
+    -------
+    ndarray, float, shape (n_rows, n)
+
+    Raises
+    ------
+    ValueError
+        If ``J`` has fewer rows than columns, or its condition number exceeds
+        :data:`SINGULAR_COND`; the message gives the rank, the motion that no
+        row sees (a unit vector of the coordinates) and, when the rows are
+        linearly dependent, which rows (0-based).
+    TypeError
+        If ``J`` is not a real numeric array.
+    """
+    J = as_array(J, name, ndim=2)
+    nr, n = J.shape
+    if nr < n:
+        raise ValueError(f"{name} must have at least {n} rows ({rows}s) to "
+                         f"control {n} coordinates, got shape {J.shape}")
+    U, sv, Vh = np.linalg.svd(J)
+    if sv[0] == 0 or sv[-1] <= sv[0] / SINGULAR_COND:
+        tol = sv[0] * max(nr, n) * np.finfo(float).eps * 1e4
+        rank = int(np.sum(sv > tol))
+        v = Vh[-1]
+        v = v * (1.0 if v[np.argmax(np.abs(v))] >= 0 else -1.0)
+        v = np.where(np.abs(v) < 5e-4, 0.0, v)     # no '-0.' in messages
+        msg = (f"{name} does not have full column rank (rank {rank} < {n}, "
+               f"condition number {sv[0] / sv[-1] if sv[-1] else np.inf:.3g}): "
+               f"no {rows} sees the motion "
+               f"{np.array2string(v, precision=3, suppress_small=True)} of the "
+               f"coordinates")
+        # square J: rows that are linear combinations of each other span
+        # its left null space
+        Un = U[:, rank:]
+        if nr == n and Un.size:
+            w = np.abs(Un).max(axis=1)
+            dep = np.flatnonzero(w > 1e-6).tolist()
+            msg += f"; {rows}s (rows, 0-based) {dep} are linearly dependent"
+        raise ValueError(msg)
+    return J

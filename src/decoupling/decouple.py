@@ -17,7 +17,8 @@ import numpy as np
 
 from ._freqresp import freqresp
 from ._lti import transform
-from ._validate import as_array, as_positive, as_statespace
+from ._validate import (as_array, as_full_rank, as_names, as_positive,
+                        as_square, as_statespace)
 
 __all__ = [
     "real_approximation",
@@ -26,6 +27,11 @@ __all__ = [
     "jacobian_decoupled_plant",
     "svd_decoupled_plant",
 ]
+
+
+#: Largest Gershgorin radius of the SVD-decoupled plant at ``wc`` for which
+#: :func:`svd_decoupling` does not warn.
+WEAK_RADIUS = 0.3
 
 
 def real_approximation(H) -> np.ndarray:
@@ -67,6 +73,12 @@ def real_approximation(H) -> np.ndarray:
     if p < m:
         raise ValueError(f"H must have at least as many rows as columns, got "
                          f"shape {H.shape}")
+    # H1(a H) = a H1(H) for a > 0: work on H / max|H| so that huge or tiny
+    # magnitudes neither overflow nor underflow in H^H H
+    scale = float(np.max(np.abs(H)))
+    if scale == 0:
+        raise ValueError("H is zero: its real approximation is not unique")
+    H = H / scale
     R = np.real(H.conj().T @ H)
     cond = np.linalg.cond(R)
     if not np.isfinite(cond) or cond > 1e14:
@@ -79,7 +91,16 @@ def real_approximation(H) -> np.ndarray:
                       RuntimeWarning, stacklevel=2)
     D = np.linalg.pinv(R)
     phase = np.exp(1j * np.angle(np.diag(H @ D @ H.T)) / 2)
-    return np.linalg.pinv(D @ np.real(H.conj().T @ np.diag(phase)))
+    return scale * np.linalg.pinv(D @ np.real(H.conj().T @ np.diag(phase)))
+
+
+def _check_invertible(A, name):
+    """Raise ValueError if the square matrix ``A`` is numerically singular."""
+    c = np.linalg.cond(A)
+    if not np.isfinite(c) or c > 1e12:
+        raise ValueError(f"{name} is singular (condition number {c:.3g}); "
+                         "it must be invertible (e.g. orthogonal singular "
+                         "vectors)")
 
 
 def fix_svd_signs(U, V):
@@ -95,9 +116,18 @@ def fix_svd_signs(U, V):
     -------
     U, V : ndarray
         Copies with flipped columns (see the module notes).
+
+    Raises
+    ------
+    ValueError
+        If ``U`` or ``V`` is not a finite square matrix.
+    TypeError
+        If they are not real numeric arrays.
     """
-    U = np.array(U, dtype=float, copy=True)
-    V = np.array(V, dtype=float, copy=True)
+    U = np.array(as_square(U, "U", allow_complex=False, stacked=False),
+                 dtype=float, copy=True)
+    V = np.array(as_square(V, "V", allow_complex=False, stacked=False),
+                 dtype=float, copy=True)
 
     def sign(col):
         mag = np.abs(col)
@@ -145,10 +175,20 @@ def svd_decoupling(G, wc):
     RuntimeWarning
         If the real approximation is poor (relative error of
         ``|H1| - |G(j wc)|`` above 10%, as for a heavily damped plant whose
-        response at ``wc`` is far from real up to a phase per output).
+        response at ``wc`` is far from real up to a phase per output), or if
+        the decoupled response ``U[:, :m]^T G(j wc) V`` is not diagonally
+        dominant at ``wc`` itself (largest Gershgorin radius above
+        :data:`WEAK_RADIUS`): this happens when ``G(j wc)`` is nearly
+        singular, since the part of ``G(j wc)`` that the real approximation
+        misses is then large against the smallest singular value. A
+        ``real(H^H H)`` with condition number above ``1e10`` also warns (see
+        :func:`real_approximation`); above ``1e14`` it raises.
     """
     G = as_statespace(G)
     wc = as_positive(wc, "wc")
+    if G.noutputs < G.ninputs:
+        raise ValueError(f"G must have at least as many outputs as inputs, "
+                         f"got {G.noutputs} outputs and {G.ninputs} inputs")
     H = freqresp(G, wc)[0]
     H1 = real_approximation(H)
     err = np.linalg.norm(np.abs(H1) - np.abs(H)) / np.linalg.norm(H)
@@ -158,6 +198,17 @@ def svd_decoupling(G, wc):
                       "weak", RuntimeWarning, stacklevel=2)
     U, S, Vh = np.linalg.svd(H1)
     U, V = fix_svd_signs(U, Vh.T)
+    m = V.shape[0]
+    Hd = np.abs(U[:, :m].T @ H @ V)
+    dg = np.diag(Hd)
+    radius = float(np.max((Hd.sum(axis=1) - dg) / np.maximum(dg, np.finfo(float).tiny)))
+    if err <= 0.1 and radius > WEAK_RADIUS:
+        warnings.warn(f"the SVD-decoupled plant is not diagonally dominant "
+                      f"even at wc={wc:g} rad/s (largest Gershgorin radius "
+                      f"{radius:.3g} > {WEAK_RADIUS:g}; singular values "
+                      f"{np.array2string(S, precision=3)}): G(j wc) is close "
+                      "to singular and the SVD decoupling is weak",
+                      RuntimeWarning, stacklevel=2)
     return U, S, V
 
 
@@ -185,20 +236,33 @@ def jacobian_decoupled_plant(G, Ja, Jt, *, inputs=None, outputs=None):
     Raises
     ------
     ValueError
-        If the shapes do not match ``G``.
+        If the shapes do not match ``G``, if a Jacobian has NaN/inf, or if
+        ``Jt`` or ``Ja`` has no full column rank (the message names the
+        motion no strut or sensor sees and, for a square Jacobian, the
+        dependent struts), or if ``inputs``/``outputs`` do not hold ``n``
+        names.
+    TypeError
+        If ``G`` is not an LTI system or a Jacobian is not a real array.
     """
     G = as_statespace(G)
     Jt = as_array(Jt, "Jt", ndim=2)
     if Jt.shape[0] != G.ninputs:
         raise ValueError(f"Jt must have {G.ninputs} rows (one per actuator), "
                          f"got shape {Jt.shape}")
+    Jt = as_full_rank(Jt, "Jt", rows="strut")
+    n = Jt.shape[1]
     Tout = None
     if Ja is not None:
         Ja = as_array(Ja, "Ja", ndim=2)
-        if Ja.shape[0] != G.noutputs or Ja.shape[1] != Jt.shape[1]:
-            raise ValueError(f"Ja must have shape ({G.noutputs}, {Jt.shape[1]}), "
+        if Ja.shape[0] != G.noutputs or Ja.shape[1] != n:
+            raise ValueError(f"Ja must have shape ({G.noutputs}, {n}), "
                              f"got {Ja.shape}")
-        Tout = np.linalg.pinv(Ja)
+        Tout = np.linalg.pinv(as_full_rank(Ja, "Ja", rows="sensor"))
+    elif G.noutputs != n:
+        raise ValueError(f"Ja=None needs G to measure the {n} coordinates "
+                         f"directly, but G has {G.noutputs} outputs")
+    inputs = as_names(inputs, n, "inputs")
+    outputs = as_names(outputs, n, "outputs")
     return transform(G, Tout, np.linalg.pinv(Jt.T), inputs=inputs, outputs=outputs)
 
 
@@ -219,11 +283,27 @@ def svd_decoupled_plant(G, U, V, *, inputs=None, outputs=None):
     -------
     control.StateSpace
         ``m x m`` plant.
+
+    Raises
+    ------
+    ValueError
+        If ``U`` or ``V`` has the wrong shape, NaN/inf or is singular, if
+        ``G`` has fewer outputs than inputs, or if ``inputs``/``outputs``
+        do not hold ``m`` names.
+    TypeError
+        If ``G`` is not an LTI system or ``U``, ``V`` are not real arrays.
     """
     G = as_statespace(G)
+    if G.noutputs < G.ninputs:
+        raise ValueError(f"G must have at least as many outputs as inputs, "
+                         f"got {G.noutputs} outputs and {G.ninputs} inputs")
     U = as_array(U, "U", shape=(G.noutputs, G.noutputs))
     V = as_array(V, "V", shape=(G.ninputs, G.ninputs))
+    _check_invertible(U, "U")
+    _check_invertible(V, "V")
     m = G.ninputs
+    inputs = as_names(inputs, m, "inputs")
+    outputs = as_names(outputs, m, "outputs")
     Uinv = np.linalg.inv(U)[:m, :]
     Vinv_h = np.linalg.inv(V.T)
     n_in = inputs or [f"u{i + 1}" for i in range(m)]

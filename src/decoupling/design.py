@@ -10,7 +10,8 @@ import numpy as np
 
 from ._freqresp import freqresp
 from ._lti import transform
-from ._validate import as_array, as_positive, as_statespace
+from ._validate import (as_array, as_full_rank, as_names, as_positive,
+                        as_square, as_statespace)
 
 __all__ = [
     "diagonal_controller",
@@ -64,6 +65,9 @@ def diagonal_controller(G, wc, w0):
                          f"{np.flatnonzero(d == 0).tolist()}")
     lp = 1.0 / abs(1.0 / (1.0 + 1j * wc / w0))
     G0 = lp / d
+    if not np.all(np.isfinite(G0)):
+        raise ValueError(f"the controller gains overflow: |G_ii(j wc)| = "
+                         f"{d.min():.3g} is too small for wc={wc:g} rad/s")
     n = G.ninputs
     return ct.ss(-w0 * np.eye(n), w0 * np.eye(n), np.diag(G0), np.zeros((n, n)),
                  inputs=list(G.output_labels), outputs=list(G.input_labels),
@@ -71,10 +75,33 @@ def diagonal_controller(G, wc, w0):
 
 
 def loop_gain(G, K):
-    """Loop gain ``L = K G`` (plant first), inputs of ``G`` to outputs of ``K``."""
+    """Loop gain ``L = K G`` (plant first), inputs of ``G`` to outputs of ``K``.
+
+    Parameters
+    ----------
+    G : control.StateSpace, p x m
+    K : control.StateSpace, m x p
+        Reads the ``p`` outputs of ``G``.
+
+    Returns
+    -------
+    control.StateSpace, m x m
+
+    Raises
+    ------
+    ValueError
+        If ``K`` does not have one input per output of ``G``.
+    TypeError
+        If ``G`` or ``K`` is not an LTI system.
+    """
     import control as ct
 
-    return ct.series(as_statespace(G), as_statespace(K, "K"))
+    G = as_statespace(G)
+    K = as_statespace(K, "K")
+    if K.ninputs != G.noutputs:
+        raise ValueError(f"K must have {G.noutputs} inputs (one per output of "
+                         f"G), got {K.ninputs}")
+    return ct.series(G, K)
 
 
 def jacobian_controller(K, Ja, Jt, *, inputs, outputs):
@@ -94,10 +121,35 @@ def jacobian_controller(K, Ja, Jt, *, inputs, outputs):
     Returns
     -------
     control.StateSpace, na outputs, ns inputs
+
+    Raises
+    ------
+    ValueError
+        If ``K`` is not square, the Jacobians do not have ``n = K.ninputs``
+        columns, have NaN/inf or no full column rank (the message names the
+        dependent struts), or the names do not match their numbers.
+    TypeError
+        If ``K`` is not an LTI system or a Jacobian is not a real array.
     """
     K = as_statespace(K, "K")
+    n = K.ninputs
+    if K.noutputs != n:
+        raise ValueError(f"K must be square, got {K.noutputs} outputs and "
+                         f"{K.ninputs} inputs")
     Jt = as_array(Jt, "Jt", ndim=2)
-    Tin = None if Ja is None else np.linalg.pinv(as_array(Ja, "Ja", ndim=2))
+    if Jt.shape[1] != n:
+        raise ValueError(f"Jt must have {n} columns (one per channel of K), "
+                         f"got shape {Jt.shape}")
+    Jt = as_full_rank(Jt, "Jt", rows="strut")
+    Tin = None
+    if Ja is not None:
+        Ja = as_array(Ja, "Ja", ndim=2)
+        if Ja.shape[1] != n:
+            raise ValueError(f"Ja must have {n} columns (one per channel of "
+                             f"K), got shape {Ja.shape}")
+        Tin = np.linalg.pinv(as_full_rank(Ja, "Ja", rows="sensor"))
+    inputs = as_names(inputs, n if Ja is None else Ja.shape[0], "inputs")
+    outputs = as_names(outputs, Jt.shape[0], "outputs")
     return transform(K, np.linalg.pinv(Jt.T), Tin, inputs=inputs, outputs=outputs)
 
 
@@ -112,11 +164,35 @@ def svd_controller(K, U, V, *, inputs, outputs):
     V : ndarray, shape (m, m)
     inputs, outputs : list of str
         Sensor names (p) and actuator names (m).
+
+    Returns
+    -------
+    control.StateSpace, m outputs, p inputs
+
+    Raises
+    ------
+    ValueError
+        If ``U`` or ``V`` is not square, finite and invertible, ``V`` is not
+        ``m x m`` for the ``m x m`` controller ``K``, ``U`` has fewer than
+        ``m`` rows, or the names do not match their numbers.
+    TypeError
+        If ``K`` is not an LTI system or ``U``, ``V`` are not real arrays.
     """
+    from .decouple import _check_invertible
+
     K = as_statespace(K, "K")
-    U = as_array(U, "U", ndim=2)
-    V = as_array(V, "V", ndim=2)
+    U = as_square(U, "U", allow_complex=False, stacked=False)
+    V = as_square(V, "V", allow_complex=False, stacked=False)
     m = V.shape[0]
+    if K.ninputs != m or K.noutputs != m:
+        raise ValueError(f"K must be {m} x {m} to match V {V.shape}, got "
+                         f"{K.noutputs} x {K.ninputs}")
+    if U.shape[0] < m:
+        raise ValueError(f"U must be at least {m} x {m}, got {U.shape}")
+    _check_invertible(U, "U")
+    _check_invertible(V, "V")
+    inputs = as_names(inputs, U.shape[0], "inputs")
+    outputs = as_names(outputs, m, "outputs")
     return transform(K, np.linalg.inv(V.T), np.linalg.inv(U)[:m, :],
                      inputs=inputs, outputs=outputs)
 

@@ -52,7 +52,26 @@ def cross2(b, s):
     Returns
     -------
     ndarray, shape (n,)
+
+    Raises
+    ------
+    ValueError
+        If the last axis of ``b`` or ``s`` is not of length 2, the shapes do
+        not broadcast, or an entry is not finite.
+    TypeError
+        If ``b`` or ``s`` is not a real numeric array.
     """
+    b = as_array(b, "b", min_ndim=1)
+    s = as_array(s, "s", min_ndim=1)
+    for name, v in (("b", b), ("s", s)):
+        if v.shape[-1] != 2:
+            raise ValueError(f"{name} must have shape (..., 2) (planar "
+                             f"vectors), got {v.shape}")
+    try:
+        np.broadcast_shapes(b.shape, s.shape)
+    except ValueError:
+        raise ValueError(f"b {b.shape} and s {s.shape} do not broadcast "
+                         "together") from None
     return b[..., 0] * s[..., 1] - b[..., 1] * s[..., 0]
 
 
@@ -198,11 +217,17 @@ def stiffness_matrix(b, s, k):
     Raises
     ------
     ValueError, TypeError
-        See :func:`normalise_struts`.
+        See :func:`normalise_struts`; ``ValueError`` also if ``K`` overflows.
     """
     b, s, k = normalise_struts(b, s, k)
     J = jacobian(b, s)
-    return J.T @ (k[:, None] * J)
+    with np.errstate(over="ignore", invalid="ignore"):
+        K = J.T @ (k[:, None] * J)
+    if not np.all(np.isfinite(K)):
+        raise ValueError("the stiffness matrix overflows: the joint points b "
+                         "[m] or the stiffnesses k [N/m] are too large for "
+                         "float64")
+    return K
 
 
 # ----------------------------------------------------------------------

@@ -259,12 +259,26 @@ class RigidBodyModel:
         -------
         ndarray, complex, shape (N, nsens*d, na)
             Acceleration per force [m/s^2/N, rad/s^2/N].
+
+        Raises
+        ------
+        TypeError
+            If ``omega`` is complex (pass real frequencies in rad/s, Hz
+            times ``2 pi``) or not numeric.
+        ValueError
+            If ``omega`` is empty, negative, not finite, or a frequency is a
+            natural frequency of the undamped plant (``K - w^2 M``
+            singular).
         """
         w = as_frequencies(omega)
         Z = (self.K[None] + 1j * w[:, None, None] * self.C[None]
              - (w ** 2)[:, None, None] * self.M[None])
-        X = np.linalg.solve(Z, np.broadcast_to(self.J_actuators.T,
-                                                (w.size,) + self.J_actuators.T.shape))
+        try:
+            X = np.linalg.solve(Z, np.broadcast_to(
+                self.J_actuators.T, (w.size,) + self.J_actuators.T.shape))
+        except np.linalg.LinAlgError:
+            raise ValueError("omega hits a pole of the plant: K + j w C - w^2 "
+                             "M is singular at one of the frequencies") from None
         return -(w ** 2)[:, None, None] * (self.J_sensors[None] @ X)
 
 
@@ -439,9 +453,12 @@ def stewart_model(**overrides) -> RigidBodyModel:
     Raises
     ------
     TypeError
-        For an unknown parameter name.
+        For an unknown parameter name or a non-numeric value.
     ValueError
-        For bad values (see :class:`RigidBodyModel`).
+        For bad values: ``m``, ``inertia``, ``spring_radius``, ``kx, ky,
+        kz`` not positive, ``cx, cy, cz`` negative, ``a``/``b`` not
+        ``(6, 3)``, a leg of zero length (``a_i = b_i``), non-finite
+        entries (see also :class:`RigidBodyModel`).
     """
     unknown = sorted(set(overrides) - set(STEWART_PARAMETERS))
     if unknown:
@@ -454,15 +471,28 @@ def stewart_model(**overrides) -> RigidBodyModel:
         raise ValueError("inertia must be positive [kg m^2]")
     a = as_array(p["a"], "a", shape=(6, 3))
     b = as_array(p["b"], "b", shape=(6, 3))
+    leg = np.linalg.norm(b - a, axis=1)
+    short = np.flatnonzero(leg <= 1e-9 * max(float(np.abs(b).max()), 1e-3))
+    if short.size:
+        raise ValueError(f"legs {short.tolist()} (0-based) have zero length: "
+                         "a_i = b_i, the strut has no direction")
     ang = np.deg2rad(as_array(p["spring_angles_deg"], "spring_angles_deg",
                               ndim=1))
     r = as_positive(p["spring_radius"], "spring_radius")
+    for key in ("spring_top_z", "spring_bottom_z"):
+        val = p[key]
+        if isinstance(val, bool) or not np.isscalar(val) or not np.isreal(val) \
+                or isinstance(val, str):
+            raise TypeError(f"{key} must be a real number [m], got "
+                            f"{type(val).__name__}")
+        if not np.isfinite(val):
+            raise ValueError(f"{key} must be finite [m], got {val!r}")
     top = np.column_stack([r * np.cos(ang), r * np.sin(ang),
                            np.full(ang.size, float(p["spring_top_z"]))])
     pts = np.repeat(top, 3, axis=0)
     dirs = np.tile(np.eye(3), (ang.size, 1))
-    kxyz = np.array([p["kx"], p["ky"], p["kz"]], dtype=float)
-    cxyz = np.array([p["cx"], p["cy"], p["cz"]], dtype=float)
+    kxyz = np.array([as_positive(p[key], key) for key in ("kx", "ky", "kz")])
+    cxyz = np.array([as_nonnegative(p[key], key) for key in ("cx", "cy", "cz")])
     return RigidBodyModel(
         mass_matrix=np.diag([m, m, m, *inertia]),
         spring_points=pts, spring_dirs=dirs,
@@ -497,6 +527,12 @@ def stewart_platform(disturbances: bool = False, **overrides):
     control.StateSpace
         12 states (the report's Simscape linearisation has 24: it adds the
         states of the input filters of the motion-driven bottom platform).
+
+    Raises
+    ------
+    TypeError, ValueError
+        See :func:`stewart_model`; ``TypeError`` also if ``disturbances`` is
+        not a bool.
     """
     if not isinstance(disturbances, (bool, np.bool_)):
         raise TypeError(f"disturbances must be a bool, got "
@@ -516,5 +552,10 @@ def stewart_jacobian(**overrides) -> np.ndarray:
     -------
     ndarray, shape (6, 6)
         Rows are legs, ``[s_i, b_i x s_i]``; ``F = J^T tau``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        See :func:`stewart_model`.
     """
     return stewart_model(**overrides).J_actuators

@@ -8,14 +8,28 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validate import as_array
+from ._validate import as_array, as_int, as_names
 
 __all__ = ["fmt_number", "matrix_markdown", "compare", "comparison_markdown",
            "comparison_table", "Agreement"]
 
 
 def fmt_number(x, sig: int = 3) -> str:
-    """Format a number with ``sig`` significant digits (``0`` stays ``0``)."""
+    """Format a number with ``sig`` significant digits (``0`` stays ``0``).
+
+    Raises
+    ------
+    TypeError
+        If ``x`` is not a number (a string, an array of more than one
+        value...) or ``sig`` is not an integer.
+    ValueError
+        If ``sig < 1``.
+    """
+    sig = as_int(sig, "sig", minimum=1)
+    if isinstance(x, (str, bytes, bool, np.bool_)) or x is None or \
+            np.ndim(x) != 0 or not isinstance(np.asarray(x).item(), (int, float, complex)):
+        raise TypeError(f"x must be a real or complex number, got "
+                        f"{type(x).__name__}")
     if isinstance(x, complex) or np.iscomplexobj(x):
         x = complex(x)
         if abs(x.imag) > 0:
@@ -41,9 +55,19 @@ def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None) -> str:
     Returns
     -------
     str
+
+    Raises
+    ------
+    TypeError, ValueError
+        If ``A`` is not a finite 1-D or 2-D numeric array, ``sig`` is not a
+        positive integer, or ``row_names``/``col_names`` do not hold one
+        string per row/column.
     """
     A = np.atleast_2d(as_array(A, "A", ndim=(1, 2), allow_complex=True))
+    sig = as_int(sig, "sig", minimum=1)
     p, m = A.shape
+    row_names = as_names(row_names, p, "row_names")
+    col_names = as_names(col_names, m, "col_names")
     cols = col_names or [f"{j + 1}" for j in range(m)]
     head = ("| |" if row_names else "|") + "|".join(f" {c} " for c in cols) + "|"
     sep = ("|---|" if row_names else "|") + "|".join("---:" for _ in cols) + "|"
@@ -99,7 +123,7 @@ def compare(computed, reported, *, decimals=None, sig=None, up_to_column_signs=F
     if decimals is not None:
         tol = 0.5 * 10.0 ** (-decimals) * (1 + 1e-9)
         ok = bool(np.all(err <= tol))
-        how = f"to the printed {decimals} decimals"
+        how = f"to the printed {decimals} decimal{'s' if decimals != 1 else ''}"
     elif sig is not None:
         scale = np.where(R == 0, 1.0, 10.0 ** (np.floor(np.log10(np.abs(np.where(R == 0, 1, R)))) - sig + 1))
         ok = bool(np.all(err <= 0.5 * scale * (1 + 1e-9)))

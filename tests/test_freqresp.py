@@ -222,3 +222,13 @@ def test_metrics_vectorised_equal_per_frequency_loop():
     H2 = np.stack([H, 2 * H])
     np.testing.assert_allclose(metrics.rga_number(H2), np.stack([num, num]),
                                rtol=1e-10)
+
+
+def test_rga_singular_in_batch_names_index():
+    H = np.stack([np.eye(3), np.eye(3)] * 2).astype(complex)
+    H[2] = [[1, 2, 0], [2, 4, 0], [0, 0, 1]]          # exactly singular
+    with pytest.raises(ValueError, match=r"index \(2,\)"):
+        metrics.rga(H)
+    H[2] = [[1, 2, 0], [2, 4 + 1e-15, 0], [0, 0, 1]]  # singular to precision
+    with pytest.raises(ValueError, match=r"index \(2,\)"):
+        metrics.rga(H)

@@ -66,18 +66,28 @@ def rga(H) -> np.ndarray:
     Raises
     ------
     ValueError
-        If ``H`` is not square, has NaN/inf, or is singular (condition
-        number > 1e14) at some index, which the message names.
+        If ``H`` is not square, has NaN/inf, or is singular (Frobenius
+        condition number ``||H||_F ||H^-1||_F > 1e14``, from the inverse
+        that the RGA needs anyway) at some index, which the message names.
     TypeError
         If ``H`` is not numeric.
     """
     H = as_square(H, "H")
-    cond = np.linalg.cond(H)
+    with np.errstate(all="ignore"):
+        try:
+            Hinv = np.linalg.inv(H)
+        except np.linalg.LinAlgError:          # exactly singular somewhere
+            Hinv = None
+        if Hinv is None:
+            cond = np.linalg.cond(H)
+        else:                                   # Frobenius condition number
+            cond = (np.linalg.norm(H, axis=(-2, -1))
+                    * np.linalg.norm(Hinv, axis=(-2, -1)))
     bad = ~np.isfinite(cond) | (cond > 1e14)
     if np.any(bad):
         where = _where(bad) if H.ndim > 2 else "(single matrix)"
         raise ValueError(f"H is singular at index {where}: the RGA is undefined")
-    return H * np.swapaxes(np.linalg.inv(H), -1, -2)
+    return H * np.swapaxes(Hinv, -1, -2)
 
 
 def rga_number(H) -> np.ndarray:

@@ -12,24 +12,16 @@ import pytest  # noqa: E402
 from numpy.testing import assert_allclose  # noqa: E402
 
 from decoupling import (decouple, design, freqresp, kinematics, metrics,  # noqa: E402
-                        plants, report, schematics)
+                        plants, report, reported, schematics)
 
 WC = 2 * np.pi * 10.0      # decoupling / crossover frequency [rad/s]
 W0 = 2 * np.pi * 0.1       # controller pole [rad/s]
 F = np.logspace(-2, 2, 400)
 W = 2 * np.pi * F
 
-U_REPORT = np.array([[-0.78, 0.26, -0.53, -0.2],
-                     [0.4, 0.61, -0.04, -0.68],
-                     [0.48, -0.14, -0.85, 0.2],
-                     [0.03, 0.73, 0.06, 0.68]])
-V_REPORT = np.array([[-0.79, 0.11, -0.6],
-                     [0.51, 0.67, -0.54],
-                     [-0.35, 0.73, 0.59]])
-H1_REPORT = np.array([[0.0092, -0.0039, 0.0039],
-                      [-0.0039, 0.0048, 0.00028],
-                      [-0.004, 0.0038, -0.0038],
-                      [8.4e-09, 0.0025, 0.0025]])
+U_REPORT = reported.TABLE_1_2_U
+V_REPORT = reported.TABLE_1_3_V
+H1_REPORT = reported.TABLE_1_1
 
 
 @pytest.fixture(autouse=True)

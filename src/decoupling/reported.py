@@ -1,0 +1,98 @@
+"""The numbers the report prints, typed once from the report.
+
+T. Dehaeze, *Diagonal control using the SVD and the Jacobian Matrix*
+(2021). The book shows each of them beside its recomputed value, and the
+tests check the recomputed values against them at the printed precision.
+Matrices are given exactly as printed (the report's conventions: its
+chapter-1 Jacobians take ``Rz`` clockwise-positive). The tables of the
+report's section 2 are in :data:`decoupling.analytic.REPORT_TABLES`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "GRAVIMETER_POLES", "TABLE_1_1", "TABLE_1_2_U", "TABLE_1_3_V",
+    "gravimeter_ja", "gravimeter_jt",
+    "TABLE_5_1", "TABLE_5_2", "TABLE_5_3", "TABLE_5_4_U", "TABLE_5_5_V",
+]
+
+
+def _frozen(a):
+    a = np.array(a, dtype=complex if np.iscomplexobj(a) else float)
+    a.setflags(write=False)
+    return a
+
+
+#: Section 1.3: open-loop poles of the gravimeter [rad/s] (5 significant digits)
+GRAVIMETER_POLES = _frozen([-0.12243 + 13.551j, -0.12243 - 13.551j,
+                            -0.05 + 8.6601j, -0.05 - 8.6601j,
+                            -0.0088785 + 3.6493j, -0.0088785 - 3.6493j])
+
+#: Table 1.1: real approximation of G(j wc), wc = 2 pi 10 rad/s [m/s^2/N]
+#: (2 significant digits)
+TABLE_1_1 = _frozen([[0.0092, -0.0039, 0.0039],
+                     [-0.0039, 0.0048, 0.00028],
+                     [-0.004, 0.0038, -0.0038],
+                     [8.4e-09, 0.0025, 0.0025]])
+
+#: Table 1.2: U (2 decimals, LAPACK's column signs)
+TABLE_1_2_U = _frozen([[-0.78, 0.26, -0.53, -0.2],
+                       [0.4, 0.61, -0.04, -0.68],
+                       [0.48, -0.14, -0.85, 0.2],
+                       [0.03, 0.73, 0.06, 0.68]])
+
+#: Table 1.3: V (2 decimals, LAPACK's column signs)
+TABLE_1_3_V = _frozen([[-0.79, 0.11, -0.6],
+                       [0.51, 0.67, -0.54],
+                       [-0.35, 0.73, 0.59]])
+
+
+def gravimeter_ja(l=1.0, h=1.7):
+    """Section 1.4's printed sensor Jacobian ``Ja`` (Rz clockwise), shape (4, 3)."""
+    return np.array([[1, 0, -h / 2], [0, 1, l / 2], [1, 0, h / 2], [0, 1, 0]], float)
+
+
+def gravimeter_jt(la=0.5, ha=0.85):
+    """Section 1.4's printed actuator Jacobian ``Jt`` (Rz clockwise), shape (3, 3)."""
+    return np.array([[1, 0, -ha], [0, 1, la], [0, 1, -la]], float)
+
+
+#: Table 5.1: Jacobian of the Stewart platform (3 decimals)
+TABLE_5_1 = _frozen([
+    [0.811, 0.0, 0.584, -0.018, -0.008, 0.025],
+    [-0.406, -0.703, 0.584, -0.016, -0.012, -0.025],
+    [-0.406, 0.703, 0.584, 0.016, -0.012, 0.025],
+    [0.811, 0.0, 0.584, 0.018, -0.008, -0.025],
+    [-0.406, -0.703, 0.584, 0.002, 0.019, 0.025],
+    [-0.406, 0.703, 0.584, -0.002, 0.019, -0.025]])
+
+#: Table 5.2: "real approximate" of Gu(j wc), wc = 2 pi 30 rad/s (1 decimal)
+TABLE_5_2 = _frozen([
+    [4.4, -2.1, -2.1, 4.4, -2.4, -2.4],
+    [-0.2, -3.9, 3.9, 0.2, -3.8, 3.8],
+    [3.4, 3.4, 3.4, 3.4, 3.4, 3.4],
+    [-367.1, -323.8, 323.8, 367.1, 43.3, -43.3],
+    [-162.0, -237.0, -237.0, -162.0, 398.9, 398.9],
+    [220.6, -220.6, 220.6, -220.6, 220.6, -220.6]])
+
+#: Table 5.3: real part of Gu(j wc) (printed identical to Table 5.2)
+TABLE_5_3 = TABLE_5_2
+
+#: Table 5.4: U of the Stewart platform (1 significant digit)
+TABLE_5_4_U = _frozen([
+    [-0.005, 7e-06, 6e-11, -3e-06, -1, 0.1],
+    [-7e-06, -0.005, -9e-09, -5e-09, -0.1, -1],
+    [4e-08, -2e-10, -6e-11, -1, 3e-06, -3e-07],
+    [-0.002, -1, -5e-06, 2e-10, 0.0006, 0.005],
+    [1, -0.002, -1e-08, 2e-08, -0.005, 0.0006],
+    [-4e-09, 5e-06, -1, 6e-11, -2e-09, -1e-08]])
+
+#: Table 5.5: V of the Stewart platform (1 significant digit)
+TABLE_5_5_V = _frozen([
+    [-0.2, 0.5, -0.4, -0.4, -0.6, -0.2],
+    [-0.3, 0.5, 0.4, -0.4, 0.5, 0.3],
+    [-0.3, -0.5, -0.4, -0.4, 0.4, -0.4],
+    [-0.2, -0.5, 0.4, -0.4, -0.5, 0.3],
+    [0.6, -0.06, -0.4, -0.4, 0.1, 0.6],
+    [0.6, 0.06, 0.4, -0.4, -0.006, -0.6]])

@@ -902,10 +902,10 @@ def placement_detail(detail, *, pmap=None, fig=None):
     manipulator_2d(b, a=b - p["deq"] * s, frames={"{M}": [0.0, 0.0]}, ax=ax)
     sp = model.sensor_points
     ax.plot(sp[:, 0], sp[:, 1], "^", color="k", ms=7, label="accelerometers")
-    ax.legend(loc="upper right", fontsize=7)
+    ax.legend(loc="upper center", fontsize=6, ncol=2)
     ax.set_aspect("equal")
     ax.set_xlim(-p["l"] / 2 - p["deq"] - 0.15, max(p["l"] / 2, detail["la"]) + 0.15)
-    ax.set_ylim(-p["h"] / 2 - p["deq"] - 0.15, p["h"] / 2 + 0.15)
+    ax.set_ylim(-p["h"] / 2 - p["deq"] - 0.15, p["h"] / 2 + 0.6)
     ax.set_title(f"$l_a$ = {detail['la']:.3g} m, $h_a$ = {detail['ha']:.3g} m",
                  fontsize=8)
     ax.set_xlabel(LABELS["x"])
@@ -917,8 +917,9 @@ def placement_detail(detail, *, pmap=None, fig=None):
     if pmap is not None:
         ax = axes[2]
         Z = np.ma.maximum(pmap.gershgorin_svd, 1e-6)
-        ax.pcolormesh(pmap.la, pmap.ha, Z, norm=LogNorm(), shading="nearest",
-                      rasterized=True)
+        mesh = ax.pcolormesh(pmap.la, pmap.ha, Z, norm=LogNorm(), shading="nearest",
+                             rasterized=True)
+        fig.colorbar(mesh, ax=ax, label="max Gershgorin radius [-]")
         ax.plot(detail["la"], detail["ha"], "*", color="C3", mec="w", ms=11)
         ax.set_title("SVD: max Gershgorin radius", fontsize=8)
         ax.set_xlabel(r"$l_a$ [m]")

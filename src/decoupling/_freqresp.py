@@ -122,16 +122,35 @@ def freqresp(G, omega, *, method: str = "auto") -> np.ndarray:
     n = A.shape[0]
     if n == 0:
         return np.broadcast_to(D.astype(complex), (w.size,) + D.shape).copy()
-    if method in ("auto", "modal"):
-        lam, T = np.linalg.eig(A)
-        lu = _factor(T)
-        if method == "modal" or _cond_ok(T, lu):
-            return _modal(lam, T, lu, B, C, D, w, _pole_tol(A))
-    return _schur(A, B, C, D, w)
+    H = None
+    # huge omega: |j w - lambda|^2 overflows to inf and its terms to 0, the
+    # right limit (D); anything non-finite left at the end is an error
+    with np.errstate(over="ignore", invalid="ignore"):
+        if method in ("auto", "modal"):
+            lam, T = np.linalg.eig(A)
+            lu = _factor(T)
+            if method == "modal" or _cond_ok(T, lu):
+                H = _modal(lam, T, lu, B, C, D, w, _pole_tol(A))
+        if H is None:
+            H = _schur(A, B, C, D, w)
+    if not np.all(np.isfinite(H)):
+        raise ValueError("G(j omega) overflows float64: omega or the matrices "
+                         "of G are too large")
+    return H
 
 
 def evalfr(G, omega: float) -> np.ndarray:
-    """``G(j omega)`` at one angular frequency [rad/s], shape (p, m)."""
+    """``G(j omega)`` at one angular frequency [rad/s], shape (p, m).
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`freqresp`; ``ValueError`` also if ``omega`` is not a
+        single frequency.
+    """
+    if np.ndim(omega) != 0 and np.size(omega) != 1:
+        raise ValueError(f"omega must be a single angular frequency [rad/s], "
+                         f"got shape {np.shape(omega)}")
     return freqresp(G, omega)[0]
 
 

@@ -245,6 +245,12 @@ def as_names(names, n: int, name: str):
     return names
 
 
+def _ratio(a, b) -> float:
+    """a / b, inf when it overflows or b is 0 (no warnings)."""
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        return float(np.float64(a) / np.float64(b))
+
+
 #: Condition number above which a Jacobian counts as rank deficient.
 SINGULAR_COND = 1e12
 
@@ -282,7 +288,8 @@ def as_full_rank(J, name: str, *, rows: str = "strut") -> np.ndarray:
     if nr < n:
         raise ValueError(f"{name} must have at least {n} rows ({rows}s) to "
                          f"control {n} coordinates, got shape {J.shape}")
-    U, sv, Vh = np.linalg.svd(J)
+    scale = float(np.max(np.abs(J)))
+    U, sv, Vh = np.linalg.svd(J / scale if scale > 0 else J)
     if sv[0] == 0 or sv[-1] <= sv[0] / SINGULAR_COND:
         tol = sv[0] * max(nr, n) * np.finfo(float).eps * 1e4
         rank = int(np.sum(sv > tol))
@@ -290,7 +297,7 @@ def as_full_rank(J, name: str, *, rows: str = "strut") -> np.ndarray:
         v = v * (1.0 if v[np.argmax(np.abs(v))] >= 0 else -1.0)
         v = np.where(np.abs(v) < 5e-4, 0.0, v)     # no '-0.' in messages
         msg = (f"{name} does not have full column rank (rank {rank} < {n}, "
-               f"condition number {sv[0] / sv[-1] if sv[-1] else np.inf:.3g}): "
+               f"condition number {_ratio(sv[0], sv[-1]):.3g}): "
                f"no {rows} sees the motion "
                f"{np.array2string(v, precision=3, suppress_small=True)} of the "
                f"coordinates")

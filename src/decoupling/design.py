@@ -63,11 +63,14 @@ def diagonal_controller(G, wc, w0):
     if np.any(d == 0):
         raise ValueError(f"G has a zero diagonal element at wc: "
                          f"{np.flatnonzero(d == 0).tolist()}")
-    lp = 1.0 / abs(1.0 / (1.0 + 1j * wc / w0))
-    G0 = lp / d
-    if not np.all(np.isfinite(G0)):
-        raise ValueError(f"the controller gains overflow: |G_ii(j wc)| = "
-                         f"{d.min():.3g} is too small for wc={wc:g} rad/s")
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        lp = float(np.hypot(1.0, wc / w0))      # 1 / |1 / (1 + j wc/w0)|
+        G0 = lp / d
+        gain = w0 * G0                          # largest entry of B C
+    if not (np.all(np.isfinite(G0)) and np.all(np.isfinite(gain))):
+        raise ValueError(f"the controller gains overflow float64: wc={wc:g} "
+                         f"rad/s, w0={w0:g} rad/s and |G_ii(j wc)| = "
+                         f"{d.min():.3g} give gains {G0.max():.3g}")
     n = G.ninputs
     return ct.ss(-w0 * np.eye(n), w0 * np.eye(n), np.diag(G0), np.zeros((n, n)),
                  inputs=list(G.output_labels), outputs=list(G.input_labels),

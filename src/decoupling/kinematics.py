@@ -110,13 +110,16 @@ def normalise_struts(b, s, k=None, *, names=("b", "s", "k")):
     if s.shape != b.shape:
         raise ValueError(f"{ns} must have the same shape as {nb} {b.shape}, "
                          f"got {s.shape}")
-    norms = np.linalg.norm(s, axis=1)
-    scale = max(1.0, float(np.max(norms)))
-    bad = np.flatnonzero(norms <= 1e-12 * scale)
+    # largest entry of each row first, so that huge or tiny directions
+    # neither overflow nor underflow in the norm
+    big = np.max(np.abs(s), axis=1)
+    scale = max(1.0, float(np.max(big)))
+    bad = np.flatnonzero(big <= 1e-12 * scale)
     if bad.size:
         raise ValueError(f"{ns} has zero-length direction(s) for strut(s) "
                          f"{bad.tolist()} (0-based rows)")
-    s = s / norms[:, None]
+    s = s / big[:, None]
+    s = s / np.linalg.norm(s, axis=1)[:, None]
     if k is not None:
         k = as_array(k, nk, ndim=1)
         if k.shape[0] != b.shape[0]:

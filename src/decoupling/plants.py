@@ -271,15 +271,23 @@ class RigidBodyModel:
             singular).
         """
         w = as_frequencies(omega)
-        Z = (self.K[None] + 1j * w[:, None, None] * self.C[None]
-             - (w ** 2)[:, None, None] * self.M[None])
+        # below 1 rad/s: -w^2 (K + jwC - w^2 M)^-1; above: the same divided
+        # through by -w^2, (M - jC/w - K/w^2)^-1, which neither overflows at
+        # huge w nor loses the D-term limit P M^-1 Ja^T
+        lo = w < 1.0
+        wl, wh = w[lo][:, None, None], w[~lo][:, None, None]
+        Z = np.empty((w.size,) + self.M.shape, dtype=complex)
+        Z[lo] = self.K[None] + 1j * wl * self.C[None] - wl ** 2 * self.M[None]
+        Z[~lo] = self.M[None] - 1j * self.C[None] / wh - self.K[None] / wh / wh
         try:
             X = np.linalg.solve(Z, np.broadcast_to(
                 self.J_actuators.T, (w.size,) + self.J_actuators.T.shape))
         except np.linalg.LinAlgError:
             raise ValueError("omega hits a pole of the plant: K + j w C - w^2 "
                              "M is singular at one of the frequencies") from None
-        return -(w ** 2)[:, None, None] * (self.J_sensors[None] @ X)
+        H = self.J_sensors[None] @ X
+        H[lo] *= -(w[lo] ** 2)[:, None, None]
+        return H
 
 
 # ----------------------------------------------------------------------

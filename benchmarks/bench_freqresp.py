@@ -133,16 +133,20 @@ def main(argv=None):
                 cells.append(f"{t['ours'] * 1e3:9.2f} (  ct n/t)")
         print(f"{n:>8d}" + "".join(f"{c:>24s}" for c in cells))
     print("   'ct n/t': python-control not timed (cost budget); '!': error > 1e-9")
-    print("\n   linear cost in N: marginal time per frequency [us], "
-          "(t(N2) - t(N1)) / (N2 - N1), between 1e3-1e4 and 1e4-1e5, and "
-          "their ratio (1 = linear; the difference t(1e2) is the fixed cost "
-          "of the eigendecomposition)")
+    print("\n   linear cost in N (ours only, N = 1e3, 1e4, 1e5 timed again, "
+          "interleaved, 7 repeats; 3 for n = 1000): marginal time per "
+          "frequency (t(N2) - t(N1)) / (N2 - N1) [us] for 1e3-1e4 and "
+          "1e4-1e5, and their ratio (1 = linear; t(1e2) in the table above "
+          "is the fixed cost of the eigendecomposition)")
     for n in ns:
-        t = {N: per_freq[n, N] * N for N in Ns}
+        G = lightly_damped_system(n, 6, 6)
+        ws = {N: 2 * np.pi * np.logspace(-1, 4, N) for N in (1_000, 10_000, 100_000)}
+        t, _ = interleaved({N: (lambda w=w: freqresp(G, w)) for N, w in ws.items()},
+                           3 if n >= 1000 else 7)
         a = (t[10_000] - t[1_000]) / 9e3 * 1e6
         b = (t[100_000] - t[10_000]) / 9e4 * 1e6
-        print(f"   n = {n:5d}: fixed ~{t[100] * 1e3:8.2f} ms, marginal "
-              f"{a:8.3f} us and {b:8.3f} us per frequency, ratio {b / a:5.2f}")
+        print(f"   n = {n:5d}: {a:8.3f} us and {b:8.3f} us per frequency, "
+              f"ratio {b / a:5.2f}")
 
     print("\n3. Actuator-placement sweep (decoupling.sweep.placement_map)")
     pm_la = np.linspace(0.025, 0.75, 60)

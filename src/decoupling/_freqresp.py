@@ -210,6 +210,7 @@ def _modal(lam, T, lu, B, C, D, w, tol):
     Ct = C @ T                                               # (p, n)
     W = (Ct.T[:, :, None] * Bt[:, None, :]).reshape(n, p * m)
     H = np.empty((w.size, p * m), dtype=complex)
+    Dr = D.reshape(1, p * m)
     # 1 / (j w - lambda) in real arithmetic, by cache-sized blocks
     a = -lam.real
     a2 = a * a
@@ -225,10 +226,10 @@ def _modal(lam, T, lu, B, C, D, w, tol):
         np.divide(a, den, out=Rb.real)
         np.divide(b, den, out=Rb.imag)
         np.negative(Rb.imag, out=Rb.imag)
-        np.matmul(Rb, W, out=H[s:s + step])
-    H = H.reshape(w.size, p, m)
-    H += D[None]
-    return H
+        Hb = H[s:s + step]
+        np.matmul(Rb, W, out=Hb)
+        Hb += Dr                                             # while in cache
+    return H.reshape(w.size, p, m)
 
 
 def _schur(A, B, C, D, w, nb: int = 48):

@@ -152,6 +152,20 @@ def test_fuzz_gershgorin(H):
         assert z.shape == H.shape[:-1] and finite(z) and np.all(z >= 0)
 
 
+@pytest.mark.parametrize("H, expected", [
+    ([[1e308, 1e308], [1e308, 1e308]], [1.0, 1.0]),        # row sums overflow
+    ([[1e-308, 1e-308], [5e-324, 1e-308]], [1.0, 5e-324 / 1e-308]),
+    ([[1e-300, 1e300], [0.0, 1.0]], None),                  # radius 1e600
+])
+def test_gershgorin_extreme_magnitudes(H, expected):
+    ok, z = call(metrics.gershgorin_radii, H, names=["H"])
+    if expected is None:
+        assert not ok and "overflows" in str(z)
+    else:
+        assert ok
+        np.testing.assert_allclose(z, expected, rtol=1e-12)
+
+
 # ----------------------------------------------------------------------
 # frequency responses
 # ----------------------------------------------------------------------
@@ -677,3 +691,17 @@ def test_no_global_random_state_in_package_or_notebooks():
             if isinstance(node, ast.ImportFrom) and node.module in ("random", "numpy.random"):
                 bad.append(f"{path.name}: from {node.module} import ...")
     assert not bad, bad
+
+
+def test_bad_input_catalogue_gets_clear_answers():
+    """The catalogue behind the book's page of bad inputs: every case ends in
+    ValueError/TypeError, or a RuntimeWarning for legal but poor input."""
+    from decoupling import badinput
+
+    outcomes = badinput.run()
+    assert len(outcomes) >= 50
+    kinds = {o.kind for o in outcomes}
+    assert kinds <= {"ValueError", "TypeError", "RuntimeWarning"}, kinds
+    assert all(o.message for o in outcomes)
+    table = badinput.table(outcomes)
+    assert table.count("\n") == len(outcomes) + 2

@@ -297,7 +297,7 @@ def as_full_rank(J, name: str, *, rows: str = "strut") -> np.ndarray:
         v = v * (1.0 if v[np.argmax(np.abs(v))] >= 0 else -1.0)
         v = np.where(np.abs(v) < 5e-4, 0.0, v)     # no '-0.' in messages
         msg = (f"{name} does not have full column rank (rank {rank} < {n}, "
-               f"condition number {_ratio(sv[0], sv[-1]):.3g}): "
+               f"condition number {_ratio(sv[0], abs(sv[-1])):.3g}): "
                f"no {rows} sees the motion "
                f"{np.array2string(v, precision=3, suppress_small=True)} of the "
                f"coordinates")

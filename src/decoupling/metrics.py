@@ -48,7 +48,17 @@ def gershgorin_radii(H) -> np.ndarray:
         raise ValueError(f"H has a zero diagonal element at index "
                          f"{_where(diag == 0)} (leading axes, then row): the "
                          "Gershgorin radius is undefined there")
-    return (A.sum(axis=-1) - diag) / diag
+    # divide first: no overflow of the row sums for huge entries
+    n = A.shape[-1]
+    with np.errstate(over="ignore", invalid="ignore"):
+        R = A / diag[..., :, None]
+        R[..., np.arange(n), np.arange(n)] = 0.0
+        z = R.sum(axis=-1)
+    if not np.all(np.isfinite(z)):
+        raise ValueError(f"the Gershgorin radius of H overflows at index "
+                         f"{_where(~np.isfinite(z))}: off-diagonal terms over "
+                         "1e308 times the diagonal one")
+    return z
 
 
 def rga(H) -> np.ndarray:

@@ -1,0 +1,249 @@
+"""A catalogue of bad inputs and the answer the package gives to each.
+
+Each entry of :data:`CASES` is a call a user could plausibly get wrong (a
+4x3 matrix where a square one is needed, a NaN from a failed
+identification, a zero-length strut, a negative stiffness, frequencies in
+Hz passed as complex numbers, ...). :func:`run` executes every call and
+records what happens: the exception type and message, or the warning, or
+the result. The book's page of bad inputs is generated from :func:`table`,
+so it cannot drift from the code; ``tests/test_validation.py`` holds the
+same promise as a property test.
+"""
+from __future__ import annotations
+
+import warnings
+from typing import Callable, NamedTuple
+
+import numpy as np
+
+__all__ = ["Case", "Outcome", "CASES", "run", "table"]
+
+
+class Case(NamedTuple):
+    """A bad call: where, what is wrong, and the call itself."""
+
+    function: str
+    bad_input: str
+    call: Callable[[], object]
+
+
+class Outcome(NamedTuple):
+    """What a :class:`Case` gave: ``kind`` is the exception or warning class
+    name (``"result"`` if it returned quietly), ``message`` its text."""
+
+    case: Case
+    kind: str
+    message: str
+
+
+def _cases():
+    import control as ct
+
+    from . import decouple, design, freqresp, kinematics, metrics, plants, report
+    from ._freqresp import evalfr
+
+    G = plants.gravimeter()
+    m = plants.gravimeter_model()
+    wc = 2 * np.pi * 10
+    K3 = design.diagonal_controller(G[:3, :], wc, 2 * np.pi * 100)
+    st = plants.STEWART_PARAMETERS
+    b = [[-0.5, -0.85], [-0.5, -0.85], [0.5, -0.85]]
+    s = [[1.0, 0.0], [0.0, 1.0], [0.0, 1.0]]
+    return [
+        # plants
+        Case("plants.gravimeter", "negative stiffness `k=-15e3`",
+             lambda: plants.gravimeter(k=-15e3)),
+        Case("plants.gravimeter", "NaN damping `c=nan`",
+             lambda: plants.gravimeter(c=np.nan)),
+        Case("plants.gravimeter", "unknown parameter `mass=400`",
+             lambda: plants.gravimeter(mass=400.0)),
+        Case("plants.gravimeter", "complex position `la=0.5j`",
+             lambda: plants.gravimeter(la=0.5j)),
+        Case("plants.gravimeter", "gravity `g=9.81` (not modelled)",
+             lambda: plants.gravimeter(g=9.81)),
+        Case("plants.gravimeter", "`disturbances='yes'`",
+             lambda: plants.gravimeter("yes")),
+        Case("plants.stewart_platform", "zero-length legs `a=b`",
+             lambda: plants.stewart_platform(a=st["b"])),
+        Case("plants.stewart_platform", "5 legs: `b` of shape (5, 3)",
+             lambda: plants.stewart_platform(b=st["b"][:5])),
+        Case("plants.stewart_platform", "stiffness as text `kx='167'`",
+             lambda: plants.stewart_platform(kx="167")),
+        Case("plants.stewart_platform", "negative damping `cz=-0.025`",
+             lambda: plants.stewart_platform(cz=-0.025)),
+        Case("RigidBodyModel.frequency_response", "Hz as complex `1j*f`",
+             lambda: m.frequency_response(2j * np.pi * np.array([1.0, 10.0]))),
+        # frequency responses
+        Case("freqresp", "frequencies in Hz as complex `2j*pi*f`",
+             lambda: freqresp(G, 2j * np.pi * np.array([1.0, 10.0]))),
+        Case("freqresp", "negative frequency",
+             lambda: freqresp(G, [-1.0, 1.0])),
+        Case("freqresp", "NaN frequency", lambda: freqresp(G, [np.nan])),
+        Case("freqresp", "empty frequency vector", lambda: freqresp(G, [])),
+        Case("freqresp", "2-D frequency grid", lambda: freqresp(G, np.ones((2, 2)))),
+        Case("freqresp", "a matrix instead of a system",
+             lambda: freqresp(np.eye(3), [1.0])),
+        Case("freqresp", "a discrete-time system",
+             lambda: freqresp(ct.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]], 0.01), [1.0])),
+        Case("freqresp", "frequency on an undamped pole",
+             lambda: freqresp(ct.ss([[0.0, 1.0], [-1.0, 0.0]], [[0.0], [1.0]],
+                                    [[1.0, 0.0]], [[0.0]]), [1.0])),
+        Case("freqresp", "unknown method `'fast'`",
+             lambda: freqresp(G, [1.0], method="fast")),
+        Case("evalfr", "a vector of frequencies",
+             lambda: evalfr(G, [1.0, 2.0])),
+        # metrics
+        Case("metrics.rga", "4x3 (non-square) response",
+             lambda: metrics.rga(np.ones((4, 3)))),
+        Case("metrics.rga", "singular plant at one frequency",
+             lambda: metrics.rga(np.stack([np.eye(2), np.ones((2, 2))]))),
+        Case("metrics.rga", "NaN from a failed identification",
+             lambda: metrics.rga([[1.0, np.nan], [0.0, 1.0]])),
+        Case("metrics.rga_number", "a vector, not matrices",
+             lambda: metrics.rga_number([1.0, 2.0])),
+        Case("metrics.gershgorin_radii", "zero diagonal element at frequency 1",
+             lambda: metrics.gershgorin_radii(np.stack([np.eye(2), [[1.0, 1.0], [1.0, 0.0]]]))),
+        Case("metrics.gershgorin_radii", "text entries",
+             lambda: metrics.gershgorin_radii([["1", "0"], ["0", "1"]])),
+        # kinematics
+        Case("kinematics.jacobian", "zero-length strut direction",
+             lambda: kinematics.jacobian(b, [[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]])),
+        Case("kinematics.jacobian", "4 coordinates per point",
+             lambda: kinematics.jacobian(np.ones((3, 4)), np.ones((3, 4)))),
+        Case("kinematics.stiffness_matrix", "negative stiffness",
+             lambda: kinematics.stiffness_matrix(b, s, [15e3, -15e3, 15e3])),
+        Case("kinematics.stiffness_matrix", "one stiffness missing",
+             lambda: kinematics.stiffness_matrix(b, s, [15e3, 15e3])),
+        Case("kinematics.stiffness_center", "parallel struts (no centre)",
+             lambda: kinematics.stiffness_center([[0, 0], [1, 0]], [[0, 1], [0, 1]], [1, 1])),
+        Case("kinematics.frame_change", "rotation that is not a rotation",
+             lambda: kinematics.frame_change([0.0, 0.0], [[2.0, 0.0], [0.0, 1.0]])),
+        Case("kinematics.normalised_stiffness", "complex stiffness matrix",
+             lambda: kinematics.normalised_stiffness(1j * np.eye(3))),
+        Case("kinematics.diagonality_conditions", "negative tolerance",
+             lambda: kinematics.diagonality_conditions(b, s, [1, 1, 1], tol=-1e-6)),
+        # decouple
+        Case("decouple.real_approximation", "3x4 (more inputs than outputs)",
+             lambda: decouple.real_approximation(np.ones((3, 4)))),
+        Case("decouple.real_approximation", "rank-deficient response",
+             lambda: decouple.real_approximation(np.ones((3, 3)))),
+        Case("decouple.real_approximation", "ill-conditioned response (cond 1e6)",
+             lambda: decouple.real_approximation(np.diag([1.0, 1e-6]))),
+        Case("decouple.svd_decoupling", "crossover in Hz as complex `2j*pi*10`",
+             lambda: decouple.svd_decoupling(G, 2j * np.pi * 10)),
+        Case("decouple.svd_decoupling", "zero crossover frequency",
+             lambda: decouple.svd_decoupling(G, 0.0)),
+        Case("decouple.svd_decoupling", "very high damping `c=1e4` at 10 Hz",
+             lambda: decouple.svd_decoupling(plants.gravimeter(c=1e4), wc)),
+        Case("decouple.svd_decoupling", "near-singular G(j wc) (`la=1e-5`)",
+             lambda: decouple.svd_decoupling(plants.gravimeter(la=1e-5), wc)),
+        Case("decouple.svd_decoupling", "singular G(j wc) (`la=0`)",
+             lambda: decouple.svd_decoupling(plants.gravimeter(la=0.0), wc)),
+        Case("decouple.jacobian_decoupled_plant", "struts 2 and 3 aligned (`la=0`)",
+             lambda: decouple.jacobian_decoupled_plant(
+                 plants.gravimeter(la=0.0), m.J_sensors,
+                 plants.gravimeter_model(la=0.0).J_actuators)),
+        Case("decouple.jacobian_decoupled_plant", "Jt with 2 rows for 3 actuators",
+             lambda: decouple.jacobian_decoupled_plant(G, m.J_sensors, np.eye(3)[:2])),
+        Case("decouple.jacobian_decoupled_plant", "two names for three inputs",
+             lambda: decouple.jacobian_decoupled_plant(G, m.J_sensors, m.J_actuators,
+                                                       inputs=["Fx", "Fy"])),
+        Case("decouple.svd_decoupled_plant", "singular U",
+             lambda: decouple.svd_decoupled_plant(G, np.zeros((4, 4)), np.eye(3))),
+        Case("decouple.svd_decoupled_plant", "U of the wrong size",
+             lambda: decouple.svd_decoupled_plant(G, np.eye(3), np.eye(3))),
+        Case("decouple.fix_svd_signs", "vectors instead of matrices",
+             lambda: decouple.fix_svd_signs([1.0, 0.0], [1.0])),
+        # design
+        Case("design.diagonal_controller", "4x3 plant (not decoupled)",
+             lambda: design.diagonal_controller(G, wc, 2 * np.pi * 100)),
+        Case("design.diagonal_controller", "negative pole `w0=-628`",
+             lambda: design.diagonal_controller(G[:3, :], wc, -628.0)),
+        Case("design.loop_gain", "controller with the wrong number of inputs",
+             lambda: design.loop_gain(G, K3)),
+        Case("design.close_loop", "controller signals not in the plant",
+             lambda: design.close_loop(plants.gravimeter(disturbances=True),
+                                       ct.ss(K3, inputs=["a", "b", "c"],
+                                             outputs=["F1", "F2", "F3"]))),
+        Case("design.jacobian_controller", "rank-deficient Jt (`la=0`)",
+             lambda: design.jacobian_controller(
+                 K3, None, plants.gravimeter_model(la=0.0).J_actuators,
+                 inputs=["Ax", "Ay", "Rz"], outputs=["F1", "F2", "F3"])),
+        Case("design.svd_controller", "3 sensor names for 4 sensors",
+             lambda: design.svd_controller(K3, np.eye(4), np.eye(3),
+                                           inputs=["a", "b", "c"],
+                                           outputs=["F1", "F2", "F3"])),
+        # report
+        Case("report.matrix_markdown", "one row name for two rows",
+             lambda: report.matrix_markdown(np.eye(2), row_names=["x"])),
+        Case("report.compare", "shapes differ",
+             lambda: report.compare(np.eye(2), np.eye(3), decimals=2)),
+        Case("report.fmt_number", "a string",
+             lambda: report.fmt_number("0.5")),
+    ]
+
+
+#: The catalogue, built on first use by :func:`run`.
+CASES: list = []
+
+
+def run(cases=None) -> list:
+    """Execute every case and record its answer.
+
+    Parameters
+    ----------
+    cases : list of Case, optional
+        Default: the whole catalogue (:data:`CASES`).
+
+    Returns
+    -------
+    list of Outcome
+        ``kind`` is the exception class (``ValueError``, ``TypeError``, or
+        anything else, which would be a bug), else the first warning class,
+        else ``"result"``.
+    """
+    if cases is None:
+        if not CASES:
+            CASES.extend(_cases())
+        cases = CASES
+    out = []
+    for case in cases:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            try:
+                case.call()
+            except Exception as exc:   # noqa: BLE001 - recorded, not hidden
+                out.append(Outcome(case, type(exc).__name__, str(exc)))
+                continue
+        mine = [w for w in caught if issubclass(w.category, RuntimeWarning)]
+        if mine:
+            out.append(Outcome(case, mine[-1].category.__name__,
+                               str(mine[-1].message)))
+        else:
+            out.append(Outcome(case, "result", "returned without a warning"))
+    return out
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def table(outcomes=None) -> str:
+    """The outcomes as a Markdown table (function, bad input, answer, message).
+
+    Parameters
+    ----------
+    outcomes : list of Outcome, optional
+        Default: :func:`run` of the whole catalogue.
+
+    Returns
+    -------
+    str
+    """
+    outcomes = run() if outcomes is None else outcomes
+    lines = ["| Function | Bad input | Answer | Message |",
+             "|---|---|---|---|"]
+    for o in outcomes:
+        lines.append(f"| `{o.case.function}` | {_cell(o.case.bad_input)} | "
+                     f"`{o.kind}` | {_cell(o.message)} |")
+    return "\n".join(lines) + "\n"

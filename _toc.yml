@@ -13,4 +13,5 @@ parts:
   - caption: Beyond the report
     chapters:
       - file: book/actuator_placement
+      - file: book/bad_input
       - file: book/api

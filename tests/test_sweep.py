@@ -148,7 +148,8 @@ def test_plots_contract():
     plt.close(fig)
     d = sweep.geometry_detail(0.3, 0.2, f=np.logspace(0, 2, 50))
     fig = plots.placement_detail(d, pmap=pm)
-    assert len(fig.axes) == 3 and fig.axes[1].get_xlabel() == plots.LABELS["freq"]
+    assert len(fig.axes) == 4 and fig.axes[1].get_xlabel() == plots.LABELS["freq"]
+    assert fig.axes[3].get_ylabel() == "max Gershgorin radius [-]"   # colour bar
     plt.close(fig)
 
 

@@ -10,17 +10,18 @@ design      diagonal controllers and closed loops
 analytic    sympy derivations of the gravimeter (report section 2)
 plots       figures of the book
 schematics  model drawings and control block diagrams, drawn from code
+badinput    catalogue of bad inputs and the errors they get
 report      the report's printed numbers beside the recomputed ones
 reported    the numbers the report prints, typed once
 study       the whole Jacobian-vs-SVD comparison of a plant in one call
-sweep       decoupling quality over the actuator positions
 sweep       decoupling quality of the gravimeter over actuator positions
 freqresp    fast frequency responses ``(N, p, m)``
 """
-from . import (analytic, decouple, design, kinematics, metrics, plants, plots,
-               report, reported, schematics, study, sweep)
+from . import (analytic, badinput, decouple, design, kinematics, metrics,
+               plants, plots, report, reported, schematics, study, sweep)
 from ._freqresp import evalfr, freqresp
 
 __all__ = ["plants", "kinematics", "decouple", "metrics", "design", "analytic",
-           "plots", "schematics", "report", "reported", "study", "sweep", "freqresp", "evalfr"]
+           "plots", "schematics", "badinput", "report", "reported", "study",
+           "sweep", "freqresp", "evalfr"]
 __version__ = "0.1.0"

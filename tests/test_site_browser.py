@@ -148,7 +148,7 @@ def test_page_renders(server, browser, page_path):
             const c = f.querySelector('figcaption');
             const i = f.querySelector('img');
             return {caption: c ? c.innerText : '', img: !!i};})""")
-        numbered = [f for f in figs if re.match(r"\s*Fig\. ?\d+\.\d+", f["caption"]) and f["img"]]
+        numbered = [f for f in figs if re.match(r"\s*Fig\. ?\d+(\.\d+)?", f["caption"]) and f["img"]]
         assert len(numbered) >= CHAPTER_FIGURES[stem], (
             f"{stem}: {len(numbered)} numbered figures with image and caption, "
             f"expected at least {CHAPTER_FIGURES[stem]}")

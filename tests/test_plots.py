@@ -1,0 +1,95 @@
+"""One contract for every frequency-domain plot of decoupling.plots.
+
+Each returns a matplotlib Figure, draws on the given ``ax``/``fig`` when one
+is passed, labels its frequency axis in Hz and its other axis with units,
+never calls ``plt.show()``, and rejects a frequency vector whose length does
+not match the data with a ValueError.
+"""
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from decoupling import freqresp, metrics, plants, plots, study  # noqa: E402
+
+F = np.logspace(-1, 2, 60)
+W = 2 * np.pi * F
+
+
+@pytest.fixture(scope="module")
+def data():
+    s = study.gravimeter()
+    Hx = freqresp(s.Gx, W)
+    Hs = freqresp(s.Gsvd, W)
+    return {
+        "HG": freqresp(s.G, W), "Hx": Hx, "Hs": Hs,
+        "radii": {"SVD": metrics.gershgorin_radii(Hs),
+                  "Jacobian": metrics.gershgorin_radii(Hx)},
+        "rga": {"SVD": metrics.rga(Hs), "Jacobian": metrics.rga(Hx)},
+        "rgan": {"SVD": metrics.rga_number(Hs), "Jacobian": metrics.rga_number(Hx)},
+        "L": {"Jacobian": freqresp(s.K_cen, W) @ Hx},
+        "T": {"open loop": freqresp(s.T_ol, W), "SVD": freqresp(s.T_svd, W)},
+    }
+
+
+@pytest.fixture(autouse=True)
+def no_show(monkeypatch):
+    def show(*a, **k):
+        raise AssertionError("plots must not call plt.show()")
+    monkeypatch.setattr(plt, "show", show)
+    yield
+    plt.close("all")
+
+
+# name -> (call with data d, frequencies f and optional target, takes "ax" or "fig")
+CASES = {
+    "bode_matrix": (lambda d, f, **kw: plots.bode_matrix(d["HG"], f, **kw), "fig"),
+    "diag_offdiag": (lambda d, f, **kw: plots.diag_offdiag(d["Hx"], f, **kw), "ax"),
+    "diag_offdiag_bode": (lambda d, f, **kw: plots.diag_offdiag_bode(d["Hs"], f, **kw), "fig"),
+    "gershgorin": (lambda d, f, **kw: plots.gershgorin(f, d["radii"], **kw), "ax"),
+    "rga_elements": (lambda d, f, **kw: plots.rga_elements(f, d["rga"], **kw), "fig"),
+    "rga_number": (lambda d, f, **kw: plots.rga_number(f, d["rgan"], **kw), "ax"),
+    "loop_gains": (lambda d, f, **kw: plots.loop_gains(f, d["L"], fc=10.0, **kw), "ax"),
+    "transmissibility": (lambda d, f, **kw: plots.transmissibility(
+        f, d["T"], channels=[(0, 0), (1, 1)], **kw), "fig"),
+    "response_panels": (lambda d, f, **kw: plots.response_panels(
+        f, d["T"], channels=[(0, 0), (2, 0)], ylabels=["[-]", "[rad/m]"], **kw), "fig"),
+}
+
+
+def test_every_frequency_plot_is_covered():
+    freq_plots = {"bode_matrix", "diag_offdiag", "diag_offdiag_bode", "gershgorin",
+                  "rga_elements", "rga_number", "loop_gains", "transmissibility",
+                  "response_panels"}
+    assert freq_plots <= set(plots.__all__)
+    assert set(CASES) == freq_plots
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_plot_contract(name, data):
+    call, target = CASES[name]
+    fig = call(data, F)
+    assert isinstance(fig, matplotlib.figure.Figure)
+    axes = [a for a in fig.axes if a.get_xlabel()]
+    assert axes, f"{name}: no labelled axis"
+    assert any(a.get_xlabel() == plots.LABELS["freq"] for a in fig.axes)
+    assert any(a.get_ylabel() for a in fig.axes), f"{name}: no y label"
+    # draws where it is told
+    if target == "ax":
+        fig2, ax = plt.subplots()
+        assert call(data, F, ax=ax) is fig2
+        assert ax.lines, f"{name}: nothing drawn on the given axes"
+    else:
+        fig2 = plt.figure()
+        assert call(data, F, fig=fig2) is fig2
+        assert fig2.axes
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_plot_rejects_mismatched_frequencies(name, data):
+    call, _ = CASES[name]
+    with pytest.raises(ValueError):
+        call(data, F[:-5])

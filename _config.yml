@@ -60,6 +60,8 @@ sphinx:
     html_context:
       default_mode: light
     html_show_copyright: false
+    html_static_path: ["book/_static"]
+    html_css_files: ["custom.css"]
     numfig: true
     numfig_secnum_depth: 1
     math_numfig: true

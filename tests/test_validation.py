@@ -705,3 +705,87 @@ def test_bad_input_catalogue_gets_clear_answers():
     assert all(o.message for o in outcomes)
     table = badinput.table(outcomes)
     assert table.count("\n") == len(outcomes) + 2
+
+
+# ----------------------------------------------------------------------
+# bad input that used to pass silently (or end in a bare numpy/matplotlib
+# error): each now raises ValueError/TypeError naming the argument
+# ----------------------------------------------------------------------
+def _silent_cases():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from decoupling import badinput, plots, reported, schematics, study
+
+    F = np.logspace(0, 2, 20)
+    H = np.ones((20, 3, 3), complex)
+    H[:, range(3), range(3)] = 10.0
+    return [
+        ("plots.hz", lambda: plots.hz(-1.0), ["omega"]),
+        ("plots.hz", lambda: plots.hz("10"), ["omega"]),
+        ("plots.hz", lambda: plots.hz(1j), ["omega"]),
+        ("plots.bode_matrix", lambda: plots.bode_matrix(H, F, inputs=["a"]), ["inputs"]),
+        ("plots.diag_offdiag", lambda: plots.diag_offdiag(H, F, labels=["a"]), ["labels"]),
+        ("plots.diag_offdiag", lambda: plots.diag_offdiag(H, F, ax="ax"), ["ax"]),
+        ("plots.diag_offdiag", lambda: plots.diag_offdiag(H, F, ylim=(0, 1)), ["ylim"]),
+        ("plots.gershgorin", lambda: plots.gershgorin(F, [np.ones((20, 3))]), ["radii"]),
+        ("plots.rga_elements", lambda: plots.rga_elements(F, {}), ["plants"]),
+        ("plots.rga_elements", lambda: plots.rga_elements(F[:-2], {"a": H}), ["f"]),
+        ("plots.loop_gains", lambda: plots.loop_gains(F, {"a": H}, fc=-1.0), ["fc"]),
+        ("plots.transmissibility", lambda: plots.transmissibility(
+            F, {"a": H}, channels=[(0, 5)]), ["channel"]),
+        ("plots.transmissibility", lambda: plots.transmissibility(
+            F, {"a": H}, channels=[(0, 0)], labels=["a", "b"]), ["labels"]),
+        ("plots.placement_map", lambda: plots.placement_map({}), ["pmap"]),
+        ("plots.placement_detail", lambda: plots.placement_detail({"la": 0.5}), ["detail"]),
+        ("plots.manipulator_2d", lambda: plots.manipulator_2d(
+            [[0.0, 0.0]], [[1.0, 0.0]], length=-1.0), ["length"]),
+        ("analytic.energies", lambda: (analytic.energies(True),
+                                       analytic.energies(1.0)), ["equal_struts"]),
+        ("analytic.characteristic_polynomial", lambda: (
+            analytic.characteristic_polynomial(True),
+            analytic.characteristic_polynomial(1.0)), ["equal_struts"]),
+        ("analytic.report_table", lambda: analytic.report_table(2.1), ["number"]),
+        ("analytic.report_pipeline", lambda: analytic.report_pipeline(
+            np.full((3, 3), np.nan), *[np.eye(3)] * 4), ["Mm"]),
+        ("analytic.equation_markdown", lambda: analytic.equation_markdown(
+            "x", None), ["rhs"]),
+        ("report.compare", lambda: report.compare(np.eye(2), np.eye(2), decimals=2,
+                                                  sig=2), ["decimals", "sig"]),
+        ("report.compare", lambda: report.compare(np.eye(2), np.eye(2),
+                                                  decimals=np.nan), ["decimals"]),
+        ("report.compare", lambda: report.compare(
+            np.eye(2), np.eye(2), decimals=2, up_to_column_signs="yes"),
+         ["up_to_column_signs"]),
+        ("reported.gravimeter_ja", lambda: reported.gravimeter_ja(-1.0), ["l"]),
+        ("reported.gravimeter_jt", lambda: reported.gravimeter_jt(0.5, np.nan), ["ha"]),
+        ("study.findings", lambda: study.findings("s"), ["study"]),
+        ("sweep.geometry_detail", lambda: sweep.geometry_detail(0.5, 0.85, fc="10"),
+         ["fc"]),
+        ("sweep.explorer", lambda: sweep.explorer(pmap=3), ["pmap"]),
+        ("badinput.run", lambda: badinput.run([badinput.Case("f", "x", 5)]), ["cases"]),
+        ("badinput.table", lambda: badinput.table([1]), ["outcomes"]),
+        ("RigidBodyModel.statespace", lambda: M_GRAV.statespace("yes"),
+         ["disturbances"]),
+        ("schematics.strut", lambda: schematics.strut(ax="x"), ["ax"]),
+    ]
+
+
+@pytest.mark.parametrize("case", range(len(_silent_cases())))
+def test_formerly_silent_bad_input_is_rejected(case):
+    import matplotlib.pyplot as plt
+
+    name, fn, names = _silent_cases()[case]
+    ok, _ = call(fn, names=names)
+    plt.close("all")
+    assert not ok, f"{name} accepted bad input"
+
+
+def test_findings_rejects_bad_band_and_n():
+    from decoupling import study
+
+    s = study.gravimeter()
+    for kw, arg in [({"band": "ab"}, "band"), ({"band": (0.5, np.inf)}, "band"),
+                    ({"n": "10"}, "n"), ({"f_points": (-1.0,)}, "f_points")]:
+        ok, _ = call(study.findings, s, names=[arg], **kw)
+        assert not ok, kw

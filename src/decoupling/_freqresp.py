@@ -142,6 +142,17 @@ def freqresp(G, omega, *, method: str = "auto") -> np.ndarray:
 def evalfr(G, omega: float) -> np.ndarray:
     """``G(j omega)`` at one angular frequency [rad/s], shape (p, m).
 
+    Parameters
+    ----------
+    G : control.StateSpace or control.TransferFunction
+        Continuous-time LTI system with ``p`` outputs and ``m`` inputs.
+    omega : float
+        Angular frequency [rad/s], >= 0.
+
+    Returns
+    -------
+    ndarray, complex, shape (p, m)
+
     Raises
     ------
     TypeError, ValueError

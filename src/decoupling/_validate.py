@@ -17,6 +17,8 @@ __all__ = [
     "as_frequencies",
     "as_positive",
     "as_nonnegative",
+    "as_real",
+    "as_bool",
     "as_statespace",
     "as_int",
     "as_names",
@@ -120,8 +122,11 @@ def as_square(x, name: str, *, allow_complex=True, stacked=True) -> np.ndarray:
     return arr
 
 
-def as_frequencies(omega, name: str = "omega", *, allow_zero=True) -> np.ndarray:
+def as_frequencies(omega, name: str = "omega", *, allow_zero=True,
+                   unit: str = "rad/s") -> np.ndarray:
     """Return angular frequencies [rad/s] as a 1-D float array.
+
+    ``unit="Hz"`` only changes the error messages, for frequencies in Hz.
 
     Raises
     ------
@@ -130,12 +135,16 @@ def as_frequencies(omega, name: str = "omega", *, allow_zero=True) -> np.ndarray
     ValueError
         If ``omega`` is empty, not 0-D/1-D, not finite, or negative.
     """
-    arr = as_array(omega, name, ndim=(0, 1))
+    arr = as_array(omega, name, ndim=(0, 1), allow_complex=unit != "rad/s")
+    if np.iscomplexobj(arr):
+        raise TypeError(f"{name} must be real, got complex values "
+                        f"(frequencies are real numbers in {unit})")
     arr = np.atleast_1d(arr)
     if np.any(arr < 0) or (not allow_zero and np.any(arr == 0)):
         bound = "positive" if not allow_zero else "non-negative"
-        raise ValueError(f"{name} must be {bound} angular frequencies in rad/s, "
-                         f"got min {arr.min():g}")
+        what = "frequencies in Hz" if unit == "Hz" else \
+            f"angular frequencies in {unit}"
+        raise ValueError(f"{name} must be {bound} {what}, got min {arr.min():g}")
     return arr
 
 
@@ -170,6 +179,43 @@ def as_nonnegative(x, name: str) -> float:
     if not np.isfinite(x) or x < 0:
         raise ValueError(f"{name} must be a non-negative finite number, got {x!r}")
     return x
+
+
+def as_real(x, name: str) -> float:
+    """Return a finite real scalar of any sign (see :func:`as_positive`).
+
+    Raises
+    ------
+    TypeError
+        If ``x`` is not a real number (a bool, a string, a complex number
+        or an array of more than one value is not).
+    ValueError
+        If ``x`` is not finite.
+    """
+    if isinstance(x, bool) or not isinstance(x, (numbers.Real, np.floating,
+                                                  np.integer)):
+        if isinstance(x, np.ndarray) and x.ndim == 0 and np.isrealobj(x) \
+                and np.issubdtype(x.dtype, np.number):
+            x = x.item()
+        else:
+            raise TypeError(f"{name} must be a real number, got {_describe(x)}")
+    x = float(x)
+    if not np.isfinite(x):
+        raise ValueError(f"{name} must be a finite number, got {x!r}")
+    return x
+
+
+def as_bool(x, name: str) -> bool:
+    """Return ``x`` if it is a bool (python or numpy), else raise.
+
+    Raises
+    ------
+    TypeError
+        If ``x`` is not a bool (``1``, ``"yes"`` or ``None`` are not).
+    """
+    if not isinstance(x, (bool, np.bool_)):
+        raise TypeError(f"{name} must be a bool, got {type(x).__name__}")
+    return bool(x)
 
 
 def as_statespace(G, name: str = "G"):

@@ -49,13 +49,14 @@ substitutes the numeric parameters (by default the chapter-1 values of
 """
 from __future__ import annotations
 
+import numbers
 from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
 import sympy as sp
 
-from ._validate import as_frequencies, as_nonnegative, as_positive
+from ._validate import as_bool, as_frequencies, as_nonnegative, as_positive
 
 __all__ = [
     "GravimeterSymbols",
@@ -99,11 +100,35 @@ __all__ = [
 class GravimeterSymbols(NamedTuple):
     """The sympy symbols of the gravimeter model.
 
-    Lengths ``l, h, la, ha, deq`` [m], mass ``m`` [kg], inertia ``I``
-    [kg m^2], strut stiffnesses ``k, k1, k2, k3`` [N/m], dampings
-    ``c, c1, c2, c3`` [N/(m/s)], Laplace variable ``s`` [rad/s],
-    generalised coordinates ``x, y, Rz`` and velocities ``xd, yd, Rzd``,
-    and a point ``px, py`` [m] of the body.
+    Use :func:`symbols` (always the same objects); each parameter is also
+    an attribute (and a tuple entry, in this order).
+
+    Parameters
+    ----------
+    l, h, la, ha, deq : sympy.Symbol
+        Lengths [m]: the brick, the strut positions, the strut rest length.
+    m : sympy.Symbol
+        Mass [kg].
+    I : sympy.Symbol
+        Inertia about the centre of mass [kg m^2].
+    k, c : sympy.Symbol
+        Stiffness [N/m] and damping [N/(m/s)] of equal struts.
+    k1, k2, k3, c1, c2, c3 : sympy.Symbol
+        Per-strut stiffnesses [N/m] and dampings [N/(m/s)].
+    s : sympy.Symbol
+        Laplace variable [rad/s].
+    x, y, Rz : sympy.Symbol
+        Generalised coordinates [m, m, rad].
+    xd, yd, Rzd : sympy.Symbol
+        Generalised velocities [m/s, m/s, rad/s].
+    px, py : sympy.Symbol
+        A point of the body [m].
+
+    Raises
+    ------
+    TypeError
+        If a field is missing or unknown (the tuple's constructor); the
+        values themselves are not checked.
     """
 
     l: sp.Symbol
@@ -143,6 +168,11 @@ def symbols() -> GravimeterSymbols:
     Returns
     -------
     GravimeterSymbols
+
+    Raises
+    ------
+    None
+        It takes no input and raises nothing of its own.
     """
     pos = dict(positive=True)
     return GravimeterSymbols(
@@ -165,9 +195,7 @@ def symbols() -> GravimeterSymbols:
 
 
 def _check_bool(value, name):
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be a bool, got {type(value).__name__}")
-    return bool(value)
+    return as_bool(value, name)
 
 
 def _strut_constants(equal_struts: bool):
@@ -187,8 +215,13 @@ def strut_geometry():
         Body-side joints [m]: ``(-l/2, -h_a)``, ``(-l_a, -h/2)``,
         ``(l_a, -h/2)``.
     s : sympy.ImmutableMatrix, shape (3, 2)
-        Unit directions: ``+x``, ``+y``, ``+y`` (a positive force extends
-        the strut and pushes the body away from the ground).
+        Unit directions [-]: ``+x``, ``+y``, ``+y`` (a positive force
+        extends the strut and pushes the body away from the ground).
+
+    Raises
+    ------
+    None
+        It takes no input and raises nothing of its own.
     """
     S = symbols()
     b = sp.ImmutableMatrix([[-S.l / 2, -S.ha], [-S.la, -S.h / 2],
@@ -216,6 +249,11 @@ def strut_elongations():
     -------
     sympy.ImmutableMatrix, shape (3, 1)
         ``e(x, y, Rz)`` [m], nonlinear in the coordinates.
+
+    Raises
+    ------
+    None
+        It takes no input and raises nothing of its own.
     """
     S = symbols()
     b, s = strut_geometry()
@@ -268,7 +306,8 @@ def frame_origin(frame="M", equal_struts: bool = True):
         For ``frame="L"`` (strut coordinates have no origin) or an unknown
         name.
     TypeError
-        For a frame that is neither a name nor a pair.
+        For a frame that is neither a name nor a pair, or (``frame="K"``) a
+        non-bool ``equal_struts``.
     """
     frame = _as_frame(frame)
     if frame == "M":
@@ -290,16 +329,20 @@ def frame_transform(frame="M", equal_struts: bool = True):
     Parameters
     ----------
     frame : {"M", "K", "L"} or tuple (px, py)
+        See the module docstring; a point is in [m].
     equal_struts : bool
+        Equal ``k`` (True) or ``k1, k2, k3`` (False); moves {K}.
 
     Returns
     -------
     sympy.ImmutableMatrix, shape (3, 3)
+        [-] on the diagonal, lever arms [m] in the last column.
 
     Raises
     ------
     ValueError, TypeError
-        For an unknown frame.
+        For an unknown frame (see :func:`frame_origin`), or ``TypeError``
+        for a non-bool ``equal_struts`` with ``frame="K"``.
     """
     frame = _as_frame(frame)
     if frame == "L":
@@ -335,7 +378,8 @@ def jacobian(frame="M", method: str = "geometry", equal_struts: bool = True):
         For an unknown method or frame (``"L"`` has no Jacobian: it is the
         strut space itself).
     TypeError
-        For a frame that is neither a name nor a pair.
+        For a frame that is neither a name nor a pair, or (``frame="K"``) a
+        non-bool ``equal_struts``.
     """
     if method not in ("geometry", "formula"):
         raise ValueError(f"method must be 'geometry' or 'formula', got {method!r}")
@@ -368,7 +412,6 @@ def _jacobian_M():
 # ----------------------------------------------------------------------
 # Energies and matrices
 # ----------------------------------------------------------------------
-@lru_cache(maxsize=None)
 def energies(equal_struts: bool = True):
     """Kinetic energy, potential energy and dissipation function.
 
@@ -383,7 +426,17 @@ def energies(equal_struts: bool = True):
         ``T = 1/2 m (xd^2 + yd^2) + 1/2 I Rzd^2`` [J];
         ``V = 1/2 sum k_i e_i(q)^2`` [J] with the exact elongations;
         ``D = 1/2 sum c_i (grad e_i(q) . qd)^2`` [W].
+
+    Raises
+    ------
+    TypeError
+        If ``equal_struts`` is not a bool.
     """
+    return _energies(_check_bool(equal_struts, "equal_struts"))
+
+
+@lru_cache(maxsize=None)
+def _energies(equal_struts: bool):
     S = symbols()
     kk, cc = _strut_constants(equal_struts)
     q, qd = _coords()
@@ -399,7 +452,7 @@ def energies(equal_struts: bool = True):
 @lru_cache(maxsize=None)
 def _matrices_M(equal_struts: bool):
     q, qd = _coords()
-    T, V, D = energies(equal_struts)
+    T, V, D = _energies(equal_struts)
     rest = {qi: 0 for qi in q}
     M = sp.hessian(T, qd)
     K = sp.hessian(V, q).subs(rest)
@@ -443,17 +496,76 @@ def matrices(frame="M", equal_struts: bool = True):
 
 
 def mass_matrix(frame="M", equal_struts: bool = True):
-    """Mass matrix in a frame (see :func:`matrices`), shape (3, 3)."""
+    """Mass matrix in a frame (see :func:`matrices`).
+
+    Parameters
+    ----------
+    frame : {"M", "K", "L"} or tuple (px, py)
+        See the module docstring; a point is in [m].
+    equal_struts : bool
+        Equal ``k, c`` (True) or ``k1..k3, c1..c3`` (False).
+
+    Returns
+    -------
+    sympy.ImmutableMatrix, shape (3, 3)
+        [kg, kg m, kg m^2] for point frames, [kg] for ``"L"``.
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`matrices`: for an unknown frame or a non-bool
+        ``equal_struts``.
+    """
     return matrices(frame, equal_struts)[0]
 
 
 def damping_matrix(frame="M", equal_struts: bool = True):
-    """Damping matrix in a frame (see :func:`matrices`), shape (3, 3)."""
+    """Damping matrix in a frame (see :func:`matrices`).
+
+    Parameters
+    ----------
+    frame : {"M", "K", "L"} or tuple (px, py)
+        See the module docstring; a point is in [m].
+    equal_struts : bool
+        Equal ``k, c`` (True) or ``k1..k3, c1..c3`` (False).
+
+    Returns
+    -------
+    sympy.ImmutableMatrix, shape (3, 3)
+        [N/(m/s), N/(rad/s), N m/(rad/s)] for point frames,
+        [N/(m/s)] for ``"L"``.
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`matrices`: for an unknown frame or a non-bool
+        ``equal_struts``.
+    """
     return matrices(frame, equal_struts)[1]
 
 
 def stiffness_matrix(frame="M", equal_struts: bool = True):
-    """Stiffness matrix in a frame (see :func:`matrices`), shape (3, 3)."""
+    """Stiffness matrix in a frame (see :func:`matrices`).
+
+    Parameters
+    ----------
+    frame : {"M", "K", "L"} or tuple (px, py)
+        See the module docstring; a point is in [m].
+    equal_struts : bool
+        Equal ``k, c`` (True) or ``k1..k3, c1..c3`` (False).
+
+    Returns
+    -------
+    sympy.ImmutableMatrix, shape (3, 3)
+        [N/m, N/rad, N m/rad] for point frames, [N/m] for
+        ``"L"``.
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`matrices`: for an unknown frame or a non-bool
+        ``equal_struts``.
+    """
     return matrices(frame, equal_struts)[2]
 
 
@@ -463,10 +575,24 @@ def dynamic_stiffness(frame="M", equal_struts: bool = True):
     The equation of motion in the frame's coordinates is
     ``Z(s) X_F(s) = F_F(s)``; in ``"L"``: ``Z(s) L(s) = tau(s)``.
 
+    Parameters
+    ----------
+    frame : {"M", "K", "L"} or tuple (px, py)
+        See the module docstring; a point is in [m].
+    equal_struts : bool
+        Equal ``k, c`` (True) or ``k1..k3, c1..c3`` (False).
+
     Returns
     -------
     sympy.ImmutableMatrix, shape (3, 3)
-        Polynomial in ``symbols().s``.
+        Polynomial in ``symbols().s`` ([N/m, N/rad, N m/rad] by block for
+        point frames, [N/m] for ``"L"``, like the stiffness).
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`matrices`: for an unknown frame or a non-bool
+        ``equal_struts``.
     """
     s = symbols().s
     M, C, K = matrices(frame, equal_struts)
@@ -479,7 +605,9 @@ def transfer_matrix(frame="M", equal_struts: bool = True, acceleration: bool = T
     Parameters
     ----------
     frame : {"M", "K", "L"} or tuple (px, py)
+        See the module docstring; a point is in [m].
     equal_struts : bool
+        Equal ``k, c`` (True) or ``k1..k3, c1..c3`` (False).
     acceleration : bool
         True: from generalised forces to accelerations (what the report's
         ``Gt = s^2 inv(Mt s^2 + Ct s + Kt)`` computes); False: to
@@ -489,7 +617,17 @@ def transfer_matrix(frame="M", equal_struts: bool = True, acceleration: bool = T
     -------
     sympy.ImmutableMatrix, shape (3, 3)
         Rational functions of ``s`` (adjugate over determinant, each entry
-        cancelled).
+        cancelled): [m/s^2/N, rad/s^2/N, m/s^2/(N m), rad/s^2/(N m)] by
+        block for point frames, [m/s^2/N] for ``"L"``, or the same
+        without the ``/s^2`` for displacements.
+
+    Raises
+    ------
+    TypeError
+        If ``acceleration`` or ``equal_struts`` is not a bool, or the frame
+        is neither a name nor a pair (see :func:`matrices`).
+    ValueError
+        For an unknown frame name (see :func:`matrices`).
     """
     acceleration = _check_bool(acceleration, "acceleration")
     s = symbols().s
@@ -511,6 +649,12 @@ def sensor_jacobian():
     Returns
     -------
     sympy.ImmutableMatrix, shape (4, 3)
+        Columns ``x, y, Rz`` [-, -, m].
+
+    Raises
+    ------
+    None
+        It takes no input and raises nothing of its own.
     """
     S = symbols()
     rows = []
@@ -526,7 +670,6 @@ def _offdiag(A):
     return [A[i, j] for i in range(3) for j in range(i + 1, 3)]
 
 
-@lru_cache(maxsize=None)
 def stiffness_centre(equal_struts: bool = True):
     """The point of the body where the stiffness matrix is diagonal.
 
@@ -536,6 +679,7 @@ def stiffness_centre(equal_struts: bool = True):
     Parameters
     ----------
     equal_struts : bool
+        Equal ``k`` (True) or ``k1, k2, k3`` (False).
 
     Returns
     -------
@@ -544,11 +688,19 @@ def stiffness_centre(equal_struts: bool = True):
 
     Raises
     ------
+    TypeError
+        If ``equal_struts`` is not a bool.
     ValueError
-        If the solution is not unique.
+        If the solution is not unique (it is unique for the model's
+        positive stiffnesses).
     """
+    return _stiffness_centre(_check_bool(equal_struts, "equal_struts"))
+
+
+@lru_cache(maxsize=None)
+def _stiffness_centre(equal_struts: bool):
     S = symbols()
-    K = stiffness_matrix((S.px, S.py), _check_bool(equal_struts, "equal_struts"))
+    K = stiffness_matrix((S.px, S.py), equal_struts)
     sol = sp.solve([e for e in _offdiag(K) if e != 0], [S.px, S.py], dict=True)
     if len(sol) != 1:
         raise ValueError(f"no unique stiffness centre: {sol}")
@@ -561,16 +713,22 @@ def diagonal_conditions(equal_struts: bool = True):
     Parameters
     ----------
     equal_struts : bool
+        Equal ``k, c`` (True) or ``k1..k3, c1..c3`` (False).
 
     Returns
     -------
     dict
-        ``"mass"``: solutions ``{px, py}`` of ``M_P`` off-diagonal ``= 0``;
+        ``"mass"``: solutions ``{px, py}`` [m] of ``M_P`` off-diagonal ``= 0``;
         ``"stiffness"``: the same for ``K_P``; ``"both"``: solutions
         ``{px, py, ha}`` making both diagonal in the same frame (a list of
         dicts, as :func:`sympy.solve` returns them). For equal struts
         ``both == [{px: 0, py: 0, ha: 0}]``: the horizontal actuator must be
         at the height of the centre of mass (report section 1.12.3).
+
+    Raises
+    ------
+    TypeError
+        If ``equal_struts`` is not a bool.
     """
     S = symbols()
     equal_struts = _check_bool(equal_struts, "equal_struts")
@@ -782,14 +940,26 @@ def frequency_response(omega, frame="M", **params):
 
     Raises
     ------
-    ValueError, TypeError
-        For bad frequencies, frame or parameters.
+    TypeError
+        If ``omega`` is complex or not numeric, the frame is neither a name
+        nor a pair, or a parameter is unknown or not numeric (see
+        :func:`parameters`).
+    ValueError
+        If ``omega`` is empty, not 1-D, negative or not finite, for an
+        unknown frame name or a point with symbols (see :func:`evaluate`),
+        for a bad parameter value, or if ``omega`` hits a pole of the
+        undamped model (``c = 0``: ``K - w^2 M`` singular).
     """
     w = as_frequencies(omega)
     equal = not any(k in params for k in _PER_STRUT)
     M, C, K = (evaluate(A, **params) for A in matrices(frame, equal))
     Z = K[None] + 1j * w[:, None, None] * C[None] - (w ** 2)[:, None, None] * M[None]
-    return -(w ** 2)[:, None, None] * np.linalg.inv(Z)
+    try:
+        Zinv = np.linalg.inv(Z)
+    except np.linalg.LinAlgError:
+        raise ValueError("omega hits a pole of the model: K + j w C - w^2 M "
+                         "is singular at one of the frequencies") from None
+    return -(w ** 2)[:, None, None] * Zinv
 
 
 def plant_frequency_response(omega, **params):
@@ -808,6 +978,12 @@ def plant_frequency_response(omega, **params):
     -------
     ndarray, complex, shape (N, 4, 3)
         Acceleration per force [m/s^2/N].
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`frequency_response` (bad ``omega`` [rad/s], a pole of the
+        undamped model) and :func:`parameters` (bad parameters).
     """
     equal = not any(k in params for k in _PER_STRUT)
     GM = frequency_response(omega, "M", **params)
@@ -828,6 +1004,14 @@ def poles(**params):
     -------
     ndarray, complex, shape (6,)
         [rad/s], sorted by imaginary part.
+
+    Raises
+    ------
+    TypeError
+        For an unknown parameter name or a non-numeric value (see
+        :func:`parameters`).
+    ValueError
+        For a non-finite or out-of-range value (see :func:`parameters`).
     """
     equal = not any(k in params for k in _PER_STRUT)
     coeffs = [evaluate(a, **params) for a in characteristic_polynomial(equal).all_coeffs()]
@@ -835,7 +1019,6 @@ def poles(**params):
     return r[np.argsort(r.imag)]
 
 
-@lru_cache(maxsize=None)
 def characteristic_polynomial(equal_struts: bool = True):
     """``det(M s^2 + C s + K)`` at {M}, a polynomial of degree 6 in ``s``.
 
@@ -846,14 +1029,25 @@ def characteristic_polynomial(equal_struts: bool = True):
     Parameters
     ----------
     equal_struts : bool
+        Equal ``k, c`` (True) or ``k1..k3, c1..c3`` (False).
 
     Returns
     -------
     sympy.Poly
         In ``symbols().s``, coefficients in the parameters.
+
+    Raises
+    ------
+    TypeError
+        If ``equal_struts`` is not a bool.
     """
+    return _characteristic_polynomial(_check_bool(equal_struts, "equal_struts"))
+
+
+@lru_cache(maxsize=None)
+def _characteristic_polynomial(equal_struts: bool):
     s = symbols().s
-    Z = sp.Matrix(dynamic_stiffness("M", _check_bool(equal_struts, "equal_struts")))
+    Z = sp.Matrix(dynamic_stiffness("M", equal_struts))
     return sp.Poly(sp.expand(Z.det()), s)
 
 
@@ -878,7 +1072,13 @@ def report_formulas(equal_struts: bool = False):
     Returns
     -------
     dict of str -> sympy.ImmutableMatrix, shape (3, 3)
-        ``"Mm", "Cm", "Km", "Jm", "Jk"``.
+        ``"Mm", "Cm", "Km", "Jm", "Jk"`` (the report's units: [kg, kg m^2],
+        damping [N/(m/s)] and stiffness [N/m] by strut, Jacobians [-, m]).
+
+    Raises
+    ------
+    TypeError
+        If ``equal_struts`` is not a bool.
     """
     S = symbols()
     (k1, k2, k3), (c1, c2, c3) = _strut_constants(equal_struts)
@@ -914,14 +1114,27 @@ def report_pipeline(Mm, Cm, Km, Jm, Jk):
 
     Raises
     ------
+    TypeError
+        If an argument is not a matrix (sympy's ``Matrix`` cannot read it).
     ValueError
-        If a matrix is not 3 x 3 or ``Jm`` is singular.
+        If a matrix is ragged or not 3 x 3, has a NaN or infinite entry,
+        or ``Jm`` is singular.
     """
     mats = {}
     for name, A in (("Mm", Mm), ("Cm", Cm), ("Km", Km), ("Jm", Jm), ("Jk", Jk)):
-        A = sp.Matrix(A)
+        try:
+            A = sp.Matrix(A)
+        except TypeError as exc:
+            raise TypeError(f"{name} must be a 3 x 3 matrix: "
+                            f"{str(exc).strip()}") from None
+        except ValueError as exc:
+            raise ValueError(f"{name} must be a 3 x 3 matrix: "
+                            f"{str(exc).strip()}") from None
         if A.shape != (3, 3):
             raise ValueError(f"{name} must be 3 x 3, got {A.shape}")
+        if A.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+            raise ValueError(f"{name} must have finite entries (found NaN or "
+                             "an infinity)")
         mats[name] = A
     if sp.simplify(mats["Jm"].det()) == 0:
         raise ValueError("Jm must be invertible")
@@ -989,9 +1202,16 @@ def report_table(number: str, **params) -> dict:
 
     Raises
     ------
+    TypeError
+        If ``number`` is not a string; for an unknown parameter name or a
+        non-numeric value (see :func:`parameters`).
     ValueError
-        For an unknown table number.
+        For an unknown table number or a bad parameter value (see
+        :func:`parameters`).
     """
+    if not isinstance(number, str):
+        raise TypeError(f"number must be a str, one of {sorted(REPORT_TABLES)}, "
+                        f"got {type(number).__name__}")
     if number not in REPORT_TABLES:
         raise ValueError(f"number must be one of {sorted(REPORT_TABLES)}, got "
                          f"{number!r}")
@@ -1022,6 +1242,12 @@ def table_markdown(number: str, **params) -> str:
     str
         A Markdown table (nothing else, so that it fits a ``{table}``
         directive); :func:`table_agreement` gives the sentence.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`report_table`: for a ``number`` that is not a string or
+        not a table, and for bad parameters.
     """
     from .report import fmt_number
 
@@ -1052,6 +1278,15 @@ def table_agreement(number: str, *, decimals: int = 1, **params) -> str:
     -------
     str
         One Markdown sentence (from :func:`decoupling.report.compare`).
+
+    Raises
+    ------
+    TypeError
+        If ``decimals`` is not an integer; as :func:`report_table` for
+        ``number`` and the parameters.
+    ValueError
+        If ``decimals < 0``; as :func:`report_table` for ``number`` and the
+        parameters.
     """
     from .report import compare
 
@@ -1070,9 +1305,10 @@ def equation_markdown(lhs: str, rhs, label: str | None = None, *,
     ----------
     lhs : str
         LaTeX of the left-hand side.
-    rhs : sympy object or str
-        Right-hand side; sympy objects go through :func:`sympy.latex`
-        (matrices with square brackets).
+    rhs : sympy object, number or str
+        Right-hand side; sympy objects and numbers go through
+        :func:`sympy.latex` (matrices with square brackets), strings are
+        LaTeX already.
     label : str, optional
         Equation label (MyST ``$$ ... $$ (label)``), cited with the MyST
         ``eq`` role.
@@ -1086,10 +1322,18 @@ def equation_markdown(lhs: str, rhs, label: str | None = None, *,
     Raises
     ------
     TypeError
-        If ``lhs`` or ``relation`` is not a string.
+        If ``lhs`` or ``relation`` is not a string, or ``label`` is neither
+        a string nor ``None``, or ``rhs`` is neither a string, a sympy
+        object nor a number.
     """
     if not isinstance(lhs, str):
         raise TypeError(f"lhs must be a LaTeX string, got {type(lhs).__name__}")
+    if label is not None and not isinstance(label, str):
+        raise TypeError(f"label must be a str or None, got {type(label).__name__}")
+    if not isinstance(rhs, (str, sp.Basic, sp.MatrixBase, numbers.Number)) \
+            or isinstance(rhs, (bool, np.bool_)):
+        raise TypeError(f"rhs must be a sympy object, a number or a LaTeX "
+                        f"string, got {type(rhs).__name__}")
     if not isinstance(relation, str):
         raise TypeError(f"relation must be a LaTeX string, got "
                         f"{type(relation).__name__}")

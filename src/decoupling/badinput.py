@@ -20,7 +20,23 @@ __all__ = ["Case", "Outcome", "CASES", "run", "table"]
 
 
 class Case(NamedTuple):
-    """A bad call: where, what is wrong, and the call itself."""
+    """A bad call: where, what is wrong, and the call itself.
+
+    Parameters
+    ----------
+    function : str
+        The public function called, e.g. ``"metrics.rga"``.
+    bad_input : str
+        What is wrong with the call (Markdown).
+    call : callable
+        The call itself, without arguments.
+
+    Raises
+    ------
+    TypeError
+        If a field is missing or an extra one is given (the tuple's
+        constructor); the values are checked by :func:`run`.
+    """
 
     function: str
     bad_input: str
@@ -28,8 +44,23 @@ class Case(NamedTuple):
 
 
 class Outcome(NamedTuple):
-    """What a :class:`Case` gave: ``kind`` is the exception or warning class
-    name (``"result"`` if it returned quietly), ``message`` its text."""
+    """What a :class:`Case` gave.
+
+    Parameters
+    ----------
+    case : Case
+    kind : str
+        The exception or warning class name (``"result"`` if it returned
+        quietly).
+    message : str
+        Its text.
+
+    Raises
+    ------
+    TypeError
+        If a field is missing or an extra one is given (the tuple's
+        constructor); the values are checked by :func:`table`.
+    """
 
     case: Case
     kind: str
@@ -199,13 +230,27 @@ def run(cases=None) -> list:
     -------
     list of Outcome
         ``kind`` is the exception class (``ValueError``, ``TypeError``, or
-        anything else, which would be a bug), else the first warning class,
-        else ``"result"``.
+        anything else, which would be a bug), else the last
+        ``RuntimeWarning`` class, else ``"result"``.
+
+    Raises
+    ------
+    TypeError
+        If ``cases`` is not a list (or tuple) of :class:`Case` whose
+        ``function`` and ``bad_input`` are strings and ``call`` is callable.
+        What the calls themselves raise is recorded, not raised.
     """
     if cases is None:
         if not CASES:
             CASES.extend(_cases())
         cases = CASES
+    if not isinstance(cases, (list, tuple)):
+        raise TypeError(f"cases must be a list of Case, got {type(cases).__name__}")
+    for i, case in enumerate(cases):
+        if not isinstance(case, Case) or not callable(case.call) or not (
+                isinstance(case.function, str) and isinstance(case.bad_input, str)):
+            raise TypeError(f"cases[{i}] must be a Case(function: str, "
+                            f"bad_input: str, call: callable), got {case!r}")
     out = []
     for case in cases:
         with warnings.catch_warnings(record=True) as caught:
@@ -239,8 +284,23 @@ def table(outcomes=None) -> str:
     Returns
     -------
     str
+        One row per outcome, after a header of two lines.
+
+    Raises
+    ------
+    TypeError
+        If ``outcomes`` is not a list (or tuple) of :class:`Outcome` with a
+        :class:`Case` and string ``kind`` and ``message``.
     """
     outcomes = run() if outcomes is None else outcomes
+    if not isinstance(outcomes, (list, tuple)):
+        raise TypeError(f"outcomes must be a list of Outcome, got "
+                        f"{type(outcomes).__name__}")
+    for i, o in enumerate(outcomes):
+        if not isinstance(o, Outcome) or not isinstance(o.case, Case) or not (
+                isinstance(o.kind, str) and isinstance(o.message, str)):
+            raise TypeError(f"outcomes[{i}] must be an Outcome(case: Case, "
+                            f"kind: str, message: str), got {o!r}")
     lines = ["| Function | Bad input | Answer | Message |",
              "|---|---|---|---|"]
     for o in outcomes:

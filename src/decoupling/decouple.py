@@ -167,8 +167,13 @@ def svd_decoupling(G, wc):
 
     Raises
     ------
-    TypeError, ValueError
-        See :func:`real_approximation`; ``wc`` must be a positive number.
+    TypeError
+        If ``G`` is not an LTI system or ``wc`` is not a real number.
+    ValueError
+        If ``G`` is discrete-time, has NaN/inf in its matrices or fewer
+        outputs than inputs, ``wc`` is not positive and finite, ``j wc`` is
+        a pole of ``G`` (see :func:`decoupling.freqresp`), or ``G(j wc)``
+        has no unique real approximation (see :func:`real_approximation`).
 
     Warns
     -----
@@ -218,12 +223,13 @@ def jacobian_decoupled_plant(G, Ja, Jt, *, inputs=None, outputs=None):
     Parameters
     ----------
     G : control.StateSpace
-        Plant from the ``na`` actuator forces to the ``ns`` sensors.
+        Plant from the ``na`` actuator forces [N] to the ``ns`` sensors
+        (accelerations [m/s^2, rad/s^2]).
     Ja : array_like, shape (ns, n) or None
-        Sensor Jacobian: sensors = ``Ja @ X`` (``None``: the sensors already
-        measure ``X``, as the Stewart platform's inertial unit).
+        Sensor Jacobian [-, m]: sensors = ``Ja @ X`` (``None``: the sensors
+        already measure ``X``, as the Stewart platform's inertial unit).
     Jt : array_like, shape (na, n)
-        Actuator Jacobian: wrench = ``Jt^T @ tau``.
+        Actuator Jacobian [-, m]: wrench = ``Jt^T @ tau``.
     inputs, outputs : list of str, optional
         Names of the new signals (cartesian forces, cartesian motions).
 
@@ -236,13 +242,14 @@ def jacobian_decoupled_plant(G, Ja, Jt, *, inputs=None, outputs=None):
     Raises
     ------
     ValueError
-        If the shapes do not match ``G``, if a Jacobian has NaN/inf, or if
-        ``Jt`` or ``Ja`` has no full column rank (the message names the
-        motion no strut or sensor sees and, for a square Jacobian, the
-        dependent struts), or if ``inputs``/``outputs`` do not hold ``n``
-        names.
+        If ``G`` is discrete-time or has NaN/inf, the shapes do not match
+        ``G``, a Jacobian has NaN/inf, ``Jt`` or ``Ja`` has no full column
+        rank (the message names the motion no strut or sensor sees and, for
+        a square Jacobian, the dependent struts), or ``inputs``/``outputs``
+        do not hold ``n`` names.
     TypeError
-        If ``G`` is not an LTI system or a Jacobian is not a real array.
+        If ``G`` is not an LTI system, a Jacobian is not a real array, or
+        ``inputs``/``outputs`` is a single string or holds non-strings.
     """
     G = as_statespace(G)
     Jt = as_array(Jt, "Jt", ndim=2)
@@ -277,7 +284,11 @@ def svd_decoupled_plant(G, U, V, *, inputs=None, outputs=None):
     ----------
     G : control.StateSpace, p outputs, m inputs
     U : ndarray, shape (p, p)
+        Left singular vectors (columns) [-], from :func:`svd_decoupling`.
     V : ndarray, shape (m, m)
+        Right singular vectors (columns) [-].
+    inputs, outputs : list of str, optional
+        Names of the ``m`` new signals (default ``u1..``, ``y1..``).
 
     Returns
     -------
@@ -287,11 +298,12 @@ def svd_decoupled_plant(G, U, V, *, inputs=None, outputs=None):
     Raises
     ------
     ValueError
-        If ``U`` or ``V`` has the wrong shape, NaN/inf or is singular, if
-        ``G`` has fewer outputs than inputs, or if ``inputs``/``outputs``
-        do not hold ``m`` names.
+        If ``G`` is discrete-time, has NaN/inf or fewer outputs than inputs,
+        ``U`` or ``V`` has the wrong shape, NaN/inf or is singular, or
+        ``inputs``/``outputs`` do not hold ``m`` names.
     TypeError
-        If ``G`` is not an LTI system or ``U``, ``V`` are not real arrays.
+        If ``G`` is not an LTI system, ``U``, ``V`` are not real arrays, or
+        ``inputs``/``outputs`` is a single string or holds non-strings.
     """
     G = as_statespace(G)
     if G.noutputs < G.ninputs:

@@ -46,10 +46,12 @@ def diagonal_controller(G, wc, w0):
     Raises
     ------
     ValueError
-        If ``G`` is not square, ``wc`` or ``w0`` not positive, or a diagonal
-        element of ``G(j wc)`` is zero.
+        If ``G`` is discrete-time, has NaN/inf or is not square, ``wc`` or
+        ``w0`` is not positive and finite, ``j wc`` is a pole of ``G``, a
+        diagonal element of ``G(j wc)`` is zero, or the gains overflow.
     TypeError
-        If ``G`` is not an LTI system.
+        If ``G`` is not an LTI system, or ``wc`` or ``w0`` is not a real
+        number.
     """
     import control as ct
 
@@ -93,7 +95,8 @@ def loop_gain(G, K):
     Raises
     ------
     ValueError
-        If ``K`` does not have one input per output of ``G``.
+        If ``K`` does not have one input per output of ``G``, or ``G`` or
+        ``K`` is discrete-time or has NaN/inf.
     TypeError
         If ``G`` or ``K`` is not an LTI system.
     """
@@ -128,11 +131,14 @@ def jacobian_controller(K, Ja, Jt, *, inputs, outputs):
     Raises
     ------
     ValueError
-        If ``K`` is not square, the Jacobians do not have ``n = K.ninputs``
-        columns, have NaN/inf or no full column rank (the message names the
-        dependent struts), or the names do not match their numbers.
+        If ``K`` is discrete-time, has NaN/inf or is not square, the
+        Jacobians do not have ``n = K.ninputs`` columns, have NaN/inf or no
+        full column rank (the message names the dependent struts), or the
+        names do not match their numbers.
     TypeError
-        If ``K`` is not an LTI system or a Jacobian is not a real array.
+        If ``K`` is not an LTI system, a Jacobian is not a real array, or
+        ``inputs``/``outputs`` is not given (required keywords), is a
+        single string or holds non-strings.
     """
     K = as_statespace(K, "K")
     n = K.ninputs
@@ -175,11 +181,14 @@ def svd_controller(K, U, V, *, inputs, outputs):
     Raises
     ------
     ValueError
-        If ``U`` or ``V`` is not square, finite and invertible, ``V`` is not
-        ``m x m`` for the ``m x m`` controller ``K``, ``U`` has fewer than
-        ``m`` rows, or the names do not match their numbers.
+        If ``K`` is discrete-time or has NaN/inf, ``U`` or ``V`` is not
+        square, finite and invertible, ``V`` is not ``m x m`` for the
+        ``m x m`` controller ``K``, ``U`` has fewer than ``m`` rows, or the
+        names do not match their numbers.
     TypeError
-        If ``K`` is not an LTI system or ``U``, ``V`` are not real arrays.
+        If ``K`` is not an LTI system, ``U``, ``V`` are not real arrays, or
+        ``inputs``/``outputs`` is not given (required keywords), is a
+        single string or holds non-strings.
     """
     from .decouple import _check_invertible
 
@@ -223,8 +232,12 @@ def close_loop(G, K):
     Raises
     ------
     ValueError
-        If ``K`` has more channels than ``G``, or its signal names do not
-        match the channels of ``G`` they are connected to.
+        If ``K`` leaves no exogenous channel of ``G`` (as many or more
+        inputs or outputs), its signal names do not match the channels of
+        ``G`` they are connected to, or ``G`` or ``K`` is discrete-time or
+        has NaN/inf.
+    TypeError
+        If ``G`` or ``K`` is not an LTI system.
     """
     G = as_statespace(G)
     K = as_statespace(K, "K")

@@ -83,9 +83,11 @@ def normalise_struts(b, s, k=None, *, names=("b", "s", "k")):
     b : array_like, shape (n, 2) or (n, 3)
         Joint points [m].
     s : array_like, shape (n, 2) or (n, 3)
-        Strut directions (any non-zero length).
+        Strut directions [-] (any non-zero length).
     k : array_like, shape (n,), optional
         Strut stiffnesses [N/m], each > 0.
+    names : (str, str, str)
+        Names of ``b``, ``s`` and ``k`` in the error messages.
 
     Returns
     -------
@@ -367,12 +369,12 @@ def normalised_stiffness(K):
     Parameters
     ----------
     K : array_like, shape (n, n)
-        Symmetric stiffness matrix.
+        Symmetric stiffness matrix [N/m, N/rad, N m/rad].
 
     Returns
     -------
     ndarray, shape (n, n)
-        Ones on the diagonal where ``K_ii > 0``.
+        Unit-free [-]; ones on the diagonal where ``K_ii > 0``.
 
     Raises
     ------

@@ -34,7 +34,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import kinematics
-from ._validate import as_array, as_frequencies, as_nonnegative, as_positive
+from ._validate import (as_array, as_bool, as_frequencies, as_nonnegative,
+                        as_positive)
 
 __all__ = [
     "RigidBodyModel",
@@ -60,14 +61,15 @@ class RigidBodyModel:
         definite.
     spring_points, spring_dirs : ndarray, shape (ns, d)
         Points [m] (relative to the centre of mass, world axes) and
-        directions of the elastic elements; ``d = 2`` or ``3``.
+        directions [-] (any non-zero length, normalised here) of the
+        elastic elements; ``d = 2`` or ``3``.
     stiffness : ndarray, shape (ns,)
         Axial stiffness of each element [N/m], > 0.
     damping : ndarray, shape (ns,)
         Axial viscous damping of each element [N/(m/s)], >= 0.
     actuator_points, actuator_dirs : ndarray, shape (na, d)
-        Points and directions of the force actuators; a positive force
-        pushes the body along ``+s``.
+        Points [m] and directions [-] of the force actuators; a positive
+        force pushes the body along ``+s``.
     sensor_points : ndarray, shape (nsens, d)
         Accelerometer locations [m]. Each measures all ``d`` translation
         axes (and the angular accelerations if ``sensor_angular``).
@@ -79,13 +81,24 @@ class RigidBodyModel:
         (disturbance plant only).
     ground_names : tuple of str
         Names of the ground acceleration inputs (disturbance plant only).
+    name : str
+        Name of the state-space systems.
+    sensor_angular : bool
+        The sensors also measure the angular accelerations [rad/s^2]
+        (a 6-axis inertial unit).
 
     Raises
     ------
-    ValueError, TypeError
-        On inconsistent shapes, non-finite values, a mass matrix that is not
-        symmetric positive definite, non-positive stiffness or negative
-        damping.
+    ValueError
+        On inconsistent shapes (``mass_matrix`` not ``(3, 3)`` or
+        ``(6, 6)``, points with the wrong number of columns, a name tuple of
+        the wrong length), non-finite values, a mass matrix that is not
+        symmetric positive definite, a zero-length direction, non-positive
+        stiffness or negative damping (see
+        :func:`decoupling.kinematics.normalise_struts`).
+    TypeError
+        If an array is not real and numeric, a name field is not a
+        sequence, ``name`` is not a string or ``sensor_angular`` not a bool.
     """
 
     mass_matrix: np.ndarray
@@ -141,6 +154,9 @@ class RigidBodyModel:
                              f"got {len(self.output_names)}")
         if len(self.dof_names) != n or len(self.ground_names) != n:
             raise ValueError(f"dof_names and ground_names must have {n} names")
+        if not isinstance(self.name, str):
+            raise TypeError(f"name must be a str, got {type(self.name).__name__}")
+        as_bool(self.sensor_angular, "sensor_angular")
         for attr, val in [("mass_matrix", M), ("spring_points", b),
                           ("spring_dirs", s), ("stiffness", k), ("damping", c),
                           ("actuator_points", ba), ("actuator_dirs", sa),
@@ -158,17 +174,17 @@ class RigidBodyModel:
 
     @property
     def J_springs(self) -> np.ndarray:
-        """Jacobian of the elastic elements at {M}, shape (ns, ndof)."""
+        """Jacobian of the elastic elements at {M}, shape (ns, ndof) [-, m]."""
         return kinematics.jacobian(self.spring_points, self.spring_dirs)
 
     @property
     def J_actuators(self) -> np.ndarray:
-        """Actuator Jacobian at {M}, shape (na, ndof): ``F = J^T tau``."""
+        """Actuator Jacobian at {M}, shape (na, ndof) [-, m]: ``F = J^T tau``."""
         return kinematics.jacobian(self.actuator_points, self.actuator_dirs)
 
     @property
     def J_sensors(self) -> np.ndarray:
-        """Sensor Jacobian at {M}, shape (noutputs, ndof): ``a = J Xdd``."""
+        """Sensor Jacobian at {M}, shape (noutputs, ndof) [-, m]: ``a = J Xdd``."""
         P = kinematics.point_jacobian(self.sensor_points)
         if not self.sensor_angular:
             return P
@@ -185,17 +201,34 @@ class RigidBodyModel:
 
     @property
     def C(self) -> np.ndarray:
-        """Damping matrix at {M}, shape (ndof, ndof)."""
+        """Damping matrix at {M}, shape (ndof, ndof) [N/(m/s), N m/(rad/s)]."""
         Js = self.J_springs
         return Js.T @ (self.damping[:, None] * Js)
 
     @property
     def M(self) -> np.ndarray:
-        """Mass matrix at {M}, shape (ndof, ndof)."""
+        """Mass matrix at {M}, shape (ndof, ndof) [kg, kg m^2]."""
         return self.mass_matrix
 
     def with_(self, **changes) -> "RigidBodyModel":
-        """Return a copy with some fields replaced (e.g. ``damping``)."""
+        """Return a copy with some fields replaced (e.g. ``damping``).
+
+        Parameters
+        ----------
+        **changes
+            New values of fields of :class:`RigidBodyModel`.
+
+        Returns
+        -------
+        RigidBodyModel
+
+        Raises
+        ------
+        TypeError
+            For an unknown field name; for bad values, as the constructor.
+        ValueError
+            For bad values, as the constructor (:class:`RigidBodyModel`).
+        """
         return replace(self, **changes)
 
     # --- dynamics -----------------------------------------------------
@@ -215,9 +248,15 @@ class RigidBodyModel:
         -------
         control.StateSpace
             ``2 * ndof`` states ``[X - W, Xd - Wd]``.
+
+        Raises
+        ------
+        TypeError
+            If ``disturbances`` is not a bool.
         """
         import control as ct
 
+        disturbances = as_bool(disturbances, "disturbances")
         n = self.ndof
         Minv = np.linalg.inv(self.M)
         A = np.block([[np.zeros((n, n)), np.eye(n)],
@@ -353,7 +392,26 @@ def gravimeter_parameters(**overrides) -> dict:
 
 
 def gravimeter_model(**overrides) -> RigidBodyModel:
-    """The gravimeter as a :class:`RigidBodyModel` (see :func:`gravimeter`)."""
+    """The gravimeter as a :class:`RigidBodyModel` (see :func:`gravimeter`).
+
+    Parameters
+    ----------
+    **overrides : float
+        Any key of :data:`GRAVIMETER_PARAMETERS` (lengths [m], ``m`` [kg],
+        ``I`` [kg m^2], ``k`` [N/m], ``c`` [N/(m/s)]), e.g. ``la=0.35``.
+
+    Returns
+    -------
+    RigidBodyModel
+        3 DoF, three struts (springs and actuators at the same points), two
+        2-axis accelerometers.
+
+    Raises
+    ------
+    TypeError, ValueError
+        See :func:`gravimeter_parameters` (the only checks: the model built
+        from valid parameters is always valid).
+    """
     p = gravimeter_parameters(**overrides)
     l, h, la, ha = p["l"], p["h"], p["la"], p["ha"]
     b = np.array([[-l / 2, -ha], [-la, -h / 2], [la, -h / 2]])
@@ -399,8 +457,11 @@ def gravimeter(disturbances: bool = False, **overrides):
 
     Raises
     ------
-    TypeError, ValueError
-        See :func:`gravimeter_parameters`.
+    TypeError
+        If ``disturbances`` is not a bool; for an unknown parameter name or
+        a non-numeric value (see :func:`gravimeter_parameters`).
+    ValueError
+        For a bad parameter value (see :func:`gravimeter_parameters`).
 
     Examples
     --------
@@ -408,10 +469,8 @@ def gravimeter(disturbances: bool = False, **overrides):
     >>> G.ninputs, G.noutputs, G.nstates
     (3, 4, 6)
     """
-    if not isinstance(disturbances, (bool, np.bool_)):
-        raise TypeError(f"disturbances must be a bool, got "
-                        f"{type(disturbances).__name__}")
-    return gravimeter_model(**overrides).statespace(disturbances=bool(disturbances))
+    disturbances = as_bool(disturbances, "disturbances")
+    return gravimeter_model(**overrides).statespace(disturbances=disturbances)
 
 
 # ----------------------------------------------------------------------
@@ -456,7 +515,15 @@ def stewart_model(**overrides) -> RigidBodyModel:
     Parameters
     ----------
     **overrides
-        Any key of :data:`STEWART_PARAMETERS`.
+        Any key of :data:`STEWART_PARAMETERS`: ``m`` [kg], ``inertia``
+        [kg m^2], joints ``a``, ``b`` [m], ``kx, ky, kz`` [N/m], ``cx, cy,
+        cz`` [N/(m/s)], ``spring_radius``, ``spring_top_z``,
+        ``spring_bottom_z`` [m], ``spring_angles_deg`` [deg].
+
+    Returns
+    -------
+    RigidBodyModel
+        6 DoF, six legs, one 6-axis inertial unit at the centre of mass.
 
     Raises
     ------
@@ -542,10 +609,8 @@ def stewart_platform(disturbances: bool = False, **overrides):
         See :func:`stewart_model`; ``TypeError`` also if ``disturbances`` is
         not a bool.
     """
-    if not isinstance(disturbances, (bool, np.bool_)):
-        raise TypeError(f"disturbances must be a bool, got "
-                        f"{type(disturbances).__name__}")
-    G = stewart_model(**overrides).statespace(disturbances=bool(disturbances))
+    disturbances = as_bool(disturbances, "disturbances")
+    G = stewart_model(**overrides).statespace(disturbances=disturbances)
     if disturbances:
         # sensor outputs duplicate the centre-of-mass outputs: keep one set
         G = G[list(range(6)), :]
@@ -556,10 +621,15 @@ def stewart_platform(disturbances: bool = False, **overrides):
 def stewart_jacobian(**overrides) -> np.ndarray:
     """Jacobian of the Stewart platform's legs at the top's centre of mass.
 
+    Parameters
+    ----------
+    **overrides
+        See :func:`stewart_model`.
+
     Returns
     -------
     ndarray, shape (6, 6)
-        Rows are legs, ``[s_i, b_i x s_i]``; ``F = J^T tau``.
+        Rows are legs, ``[s_i, b_i x s_i]`` [-, m]; ``F = J^T tau``.
 
     Raises
     ------

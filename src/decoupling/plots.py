@@ -7,10 +7,13 @@ Axis labels carry units, from :data:`LABELS`.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from ._freqresp import freqresp
-from ._validate import as_array, as_frequencies
+from ._validate import (as_array, as_bool, as_frequencies, as_int, as_names,
+                        as_positive, as_real)
 
 __all__ = [
     "LABELS",
@@ -50,7 +53,13 @@ LABELS = {
 
 
 def style():
-    """Apply the book's matplotlib style (a context-free rcParams update)."""
+    """Apply the book's matplotlib style (a context-free rcParams update).
+
+    Raises
+    ------
+    None
+        It takes no input and raises nothing of its own.
+    """
     import matplotlib as mpl
 
     mpl.rcParams.update({
@@ -63,30 +72,123 @@ def style():
 
 
 def hz(omega):
-    """Angular frequency [rad/s] to frequency [Hz]."""
-    return np.asarray(omega) / (2 * np.pi)
+    """Angular frequency [rad/s] to frequency [Hz].
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Angular frequencies [rad/s], >= 0, of any shape.
+
+    Returns
+    -------
+    float or ndarray
+        ``omega / (2 pi)`` [Hz], of the same shape.
+
+    Raises
+    ------
+    TypeError
+        If ``omega`` is complex or not numeric (a string, ``None``...).
+    ValueError
+        If ``omega`` is empty, not finite or negative.
+    """
+    w = as_array(omega, "omega")
+    if np.any(w < 0):
+        raise ValueError(f"omega must be non-negative angular frequencies in "
+                         f"rad/s, got min {w.min():g}")
+    return w / (2 * np.pi)
 
 
 def _fig_ax(ax, figsize=None):
     import matplotlib.pyplot as plt
+    from matplotlib.axes import Axes
 
     if ax is None:
         fig, ax = plt.subplots(figsize=figsize)
+    elif not isinstance(ax, Axes):
+        raise TypeError(f"ax must be a matplotlib Axes or None, got "
+                        f"{type(ax).__name__}")
     else:
         fig = ax.figure
     return fig, ax
+
+
+def _check_fig(fig):
+    """``fig`` must be None or a matplotlib Figure (or SubFigure)."""
+    from matplotlib.figure import FigureBase
+
+    if fig is not None and not isinstance(fig, FigureBase):
+        raise TypeError(f"fig must be a matplotlib Figure or None, got "
+                        f"{type(fig).__name__}")
+    return fig
+
+
+def _as_dict(d, name, *, empty=True):
+    """``d`` must be a mapping (of curve names to data)."""
+    if not isinstance(d, Mapping):
+        raise TypeError(f"{name} must be a dict of name -> data, got "
+                        f"{type(d).__name__}")
+    if not empty and not d:
+        raise ValueError(f"{name} must not be empty")
+    return d
+
+
+def _as_lim(lim, name):
+    """Axis limits of a log axis: None, or ``(lo, hi)`` with ``0 < lo < hi``."""
+    if lim is None:
+        return None
+    if isinstance(lim, (str, bytes)) or not hasattr(lim, "__len__") \
+            or len(lim) != 2:
+        raise TypeError(f"{name} must be a pair (lo, hi), got {lim!r}")
+    lo, hi = as_positive(lim[0], name), as_positive(lim[1], name)
+    if not lo < hi:
+        raise ValueError(f"{name} must be (lo, hi) with 0 < lo < hi, got {lim!r}")
+    return lo, hi
+
+
+def _as_channels(channels):
+    """A non-empty list of ``(output, input)`` pairs of indices >= 0."""
+    if isinstance(channels, (str, bytes)):
+        raise TypeError(f"channels must be a list of (output, input) index "
+                        f"pairs, got {channels!r}")
+    try:
+        pairs = [tuple(c) for c in channels]
+    except TypeError:
+        raise TypeError(f"channels must be a list of (output, input) index "
+                        f"pairs, got {channels!r}") from None
+    if not pairs:
+        raise ValueError("channels must hold at least one (output, input) pair")
+    out = []
+    for c in pairs:
+        if len(c) != 2:
+            raise ValueError(f"channels must hold (output, input) pairs, got {c!r}")
+        out.append((as_int(c[0], "channels", minimum=0),
+                    as_int(c[1], "channels", minimum=0)))
+    return out
+
+
+def _check_channel(i, j, H, name):
+    if not (i < H.shape[1] and j < H.shape[2]):
+        raise ValueError(f"channel {(i, j)} is out of range for {name} of "
+                         f"shape {H.shape}")
 
 
 def _as_response(H, name="H"):
     return as_array(H, name, ndim=3, allow_complex=True)
 
 
-def _check_n(f, H):
-    f = as_frequencies(f, "f")
+def _check_n(f, H, name="the response"):
+    f = as_frequencies(f, "f", unit="Hz")
     if f.shape[0] != H.shape[0]:
-        raise ValueError(f"f has {f.shape[0]} frequencies but the response has "
+        raise ValueError(f"f has {f.shape[0]} frequencies but {name} has "
                          f"{H.shape[0]}")
     return f
+
+
+def _square_response(H, name):
+    H = _as_response(H, name)
+    if H.shape[1] != H.shape[2]:
+        raise ValueError(f"{name} must have shape (N, n, n), got {H.shape}")
+    return H
 
 
 def bode_matrix(G, f, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
@@ -100,27 +202,48 @@ def bode_matrix(G, f, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
     f : array_like, shape (N,)
         Frequencies [Hz].
     phase : bool
-        Add a phase row under each magnitude row.
+        Add a phase row [deg] under each magnitude row.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw in (default: a new one).
+    ylabel : str
+        Magnitude label, with units.
     inputs, outputs : list of str, optional
-        Signal names for the titles (default: the system's names).
+        Signal names for the titles, ``m`` and ``p`` of them (default: the
+        system's names).
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``f`` or ``G`` is not real/complex numeric (``f`` complex), ``G``
+        is neither a state-space system nor an array, ``phase`` is not a
+        bool, ``fig`` is not a Figure, or a name is not a string.
+    ValueError
+        If ``f`` is empty, not 1-D, negative or not finite, the response is
+        not 3-D or not finite, its number of frequencies differs from
+        ``f``'s, ``inputs``/``outputs`` do not hold ``m``/``p`` names, or
+        ``2 pi f`` hits a pole of ``G`` (see :func:`decoupling.freqresp`).
     """
     import matplotlib.pyplot as plt
 
-    f = as_frequencies(f, "f")
+    f = as_frequencies(f, "f", unit="Hz")
+    phase = as_bool(phase, "phase")
+    fig = _check_fig(fig)
     if hasattr(G, "A"):
-        inputs = inputs or list(G.input_labels)
-        outputs = outputs or list(G.output_labels)
         H = freqresp(G, 2 * np.pi * f)
+        default_in, default_out = list(G.input_labels), list(G.output_labels)
     else:
         H = _as_response(G, "G")
+        default_in = default_out = None
     _check_n(f, H)
     N, p, m = H.shape
-    inputs = inputs or [f"u{j + 1}" for j in range(m)]
-    outputs = outputs or [f"y{i + 1}" for i in range(p)]
+    inputs = (as_names(inputs, m, "inputs") or default_in
+              or [f"u{j + 1}" for j in range(m)])
+    outputs = (as_names(outputs, p, "outputs") or default_out
+               or [f"y{i + 1}" for i in range(p)])
     rows = 2 * p if phase else p
     if fig is None:
         fig = plt.figure(figsize=(2.2 * m + 1, 1.6 * rows + 0.8))
@@ -158,23 +281,61 @@ def diag_offdiag(H, f, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
     Parameters
     ----------
     H : ndarray, complex, shape (N, n, n) or control.StateSpace
+        Frequency response (or the system, evaluated at ``2 pi f``).
     f : array_like, shape (N,)
         Frequencies [Hz].
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure).
     labels : list of str, optional
-        Names of the diagonal elements, e.g. ``["$G_x(1,1)$", ...]``.
+        Names of the ``min(p, m)`` diagonal elements, e.g.
+        ``["$G_x(1,1)$", ...]``.
+    ylabel : str
+        Magnitude label, with units.
+    title : str, optional
+    diag_colors : list of colours, optional
+        One matplotlib colour per diagonal element.
+    ylim : (float, float), optional
+        Magnitude limits, ``0 < lo < hi``.
+    legend : bool
+        Draw the legend.
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``f`` or ``H`` is not numeric (``f`` complex), ``ax`` is not an
+        Axes, a label is not a string, ``diag_colors`` is not a list,
+        ``ylim`` is not a pair or ``legend`` not a bool.
+    ValueError
+        If ``f`` is empty, not 1-D, negative or not finite, ``H`` is not 3-D
+        or not finite, its number of frequencies differs from ``f``'s,
+        ``labels`` or ``diag_colors`` do not have one entry per diagonal
+        element, ``ylim`` is not ``0 < lo < hi``, or ``2 pi f`` hits a pole
+        of the system (see :func:`decoupling.freqresp`); matplotlib raises
+        ``ValueError`` for an invalid colour.
     """
-    f = as_frequencies(f, "f")
+    f = as_frequencies(f, "f", unit="Hz")
     if hasattr(H, "A"):
         H = freqresp(H, 2 * np.pi * f)
     H = _as_response(H)
     _check_n(f, H)
-    fig, ax = _fig_ax(ax)
     N, p, m = H.shape
     n = min(p, m)
+    labels = as_names(labels, n, "labels")
+    if diag_colors is not None:
+        if isinstance(diag_colors, (str, bytes)) or not isinstance(
+                diag_colors, (list, tuple)):
+            raise TypeError(f"diag_colors must be a list of {n} colours, got "
+                            f"{type(diag_colors).__name__}")
+        if len(diag_colors) != n:
+            raise ValueError(f"diag_colors must have {n} colours (one per "
+                             f"diagonal element), got {len(diag_colors)}")
+    ylim = _as_lim(ylim, "ylim")
+    legend = as_bool(legend, "legend")
+    fig, ax = _fig_ax(ax)
     first = True
     for i in range(p):
         for j in range(m):
@@ -207,19 +368,38 @@ def gershgorin(f, radii, *, ax=None, ylim=(1e-4, 1e2)):
     f : array_like, shape (N,)
         Frequencies [Hz].
     radii : dict of str -> ndarray, shape (N, n)
-        Radii of each plant (e.g. ``{"Coupled": ..., "SVD": ..., "Jacobian":
-        ...}``), from :func:`decoupling.metrics.gershgorin_radii`.
+        Radii of each plant [-] (e.g. ``{"Coupled": ..., "SVD": ...,
+        "Jacobian": ...}``), from :func:`decoupling.metrics.gershgorin_radii`.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure).
+    ylim : (float, float)
+        Limits of the radius axis, ``0 < lo < hi``.
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``f`` or a radius array is not real and numeric, ``radii`` is not
+        a dict, ``ax`` is not an Axes or ``ylim`` not a pair.
+    ValueError
+        If ``f`` is empty, not 1-D, negative or not finite, a radius array
+        is not 2-D, not finite or has not one row per frequency, or
+        ``ylim`` is not ``0 < lo < hi``.
     """
-    f = as_frequencies(f, "f")
-    fig, ax = _fig_ax(ax)
-    for k, (name, r) in enumerate(radii.items()):
+    f = as_frequencies(f, "f", unit="Hz")
+    radii = _as_dict(radii, "radii")
+    arrays = {}
+    for name, r in radii.items():
         r = as_array(r, f"radii[{name!r}]", ndim=2)
         if r.shape[0] != f.size:
             raise ValueError(f"radii[{name!r}] must have {f.size} rows, got {r.shape}")
+        arrays[name] = r
+    ylim = _as_lim(ylim, "ylim")
+    fig, ax = _fig_ax(ax)
+    for k, (name, r) in enumerate(arrays.items()):
         for i in range(r.shape[1]):
             ax.loglog(f, r[:, i], color=f"C{k}", alpha=0.8,
                       label=name if i == 0 else None)
@@ -240,20 +420,42 @@ def rga_elements(f, plants, *, fig=None, ylim=(1e-5, 1e1)):
     f : array_like, shape (N,)
         Frequencies [Hz].
     plants : dict of str -> ndarray, shape (N, n, n)
-        RGA of each plant (from :func:`decoupling.metrics.rga`).
+        RGA of each plant [-] (from :func:`decoupling.metrics.rga`), one
+        panel each.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw in (default: a new one).
+    ylim : (float, float)
+        Limits of the magnitude axis, ``0 < lo < hi``.
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``f`` or an RGA is not numeric (``f`` complex), ``plants`` is not
+        a dict, ``fig`` is not a Figure or ``ylim`` not a pair.
+    ValueError
+        If ``f`` is empty, not 1-D, negative or not finite, ``plants`` is
+        empty, an RGA is not ``(N, n, n)``, not finite or has not one
+        matrix per frequency, or ``ylim`` is not ``0 < lo < hi``.
     """
     import matplotlib.pyplot as plt
 
-    f = as_frequencies(f, "f")
+    f = as_frequencies(f, "f", unit="Hz")
+    plants = _as_dict(plants, "plants", empty=False)
+    data = {}
+    for name, L in plants.items():
+        L = _square_response(L, f"plants[{name!r}]")
+        _check_n(f, L, f"plants[{name!r}]")
+        data[name] = np.abs(L)
+    ylim = _as_lim(ylim, "ylim")
+    fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(4 * len(plants), 3.6))
     axes = fig.subplots(1, len(plants), sharey=True, squeeze=False)[0]
-    for ax, (name, L) in zip(axes, plants.items()):
-        L = np.abs(_as_response(L, f"plants[{name!r}]"))
+    for ax, (name, L) in zip(axes, data.items()):
         n = L.shape[1]
         first = True
         for i in range(n):
@@ -282,15 +484,30 @@ def rga_number(f, numbers, *, ax=None):
     f : array_like, shape (N,)
         Frequencies [Hz].
     numbers : dict of str -> ndarray, shape (N,)
+        RGA-number of each plant [-] (from
+        :func:`decoupling.metrics.rga_number`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure).
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``f`` or an RGA-number array is not real and numeric,
+        ``numbers`` is not a dict or ``ax`` is not an Axes.
+    ValueError
+        If ``f`` is empty, not 1-D, negative or not finite, or an
+        RGA-number array is not finite or not of shape ``(N,)``.
     """
-    f = as_frequencies(f, "f")
+    f = as_frequencies(f, "f", unit="Hz")
+    numbers = {name: as_array(r, f"numbers[{name!r}]", shape=(f.size,))
+               for name, r in _as_dict(numbers, "numbers").items()}
     fig, ax = _fig_ax(ax)
     for name, r in numbers.items():
-        ax.loglog(f, as_array(r, f"numbers[{name!r}]", shape=(f.size,)), label=name)
+        ax.loglog(f, r, label=name)
     ax.set_xlabel(LABELS["freq"])
     ax.set_ylabel(LABELS["rga_number"])
     ax.set_xlim(f[0], f[-1])
@@ -306,19 +523,36 @@ def loop_gains(f, gains, *, ax=None, fc=None):
     f : array_like, shape (N,)
         Frequencies [Hz].
     gains : dict of str -> ndarray, shape (N, n, n)
-        Loop-gain frequency responses; only the diagonal is drawn.
+        Loop-gain frequency responses [-]; only the diagonal is drawn.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (default: a new figure).
     fc : float, optional
-        Crossover frequency [Hz] to mark.
+        Crossover frequency [Hz] to mark, > 0.
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``f`` or a loop gain is not numeric (``f`` complex), ``gains`` is
+        not a dict, ``ax`` is not an Axes or ``fc`` not a real number.
+    ValueError
+        If ``f`` is empty, not 1-D, negative or not finite, a loop gain is
+        not ``(N, n, n)``, not finite or has not one matrix per frequency,
+        or ``fc`` is not positive and finite.
     """
-    f = as_frequencies(f, "f")
+    f = as_frequencies(f, "f", unit="Hz")
+    data = {}
+    for name, L in _as_dict(gains, "gains").items():
+        L = _square_response(L, f"gains[{name!r}]")
+        _check_n(f, L, f"gains[{name!r}]")
+        data[name] = L
+    fc = None if fc is None else as_positive(fc, "fc")
     fig, ax = _fig_ax(ax)
     styles = ["-", "--", ":", "-."]
-    for k, (name, L) in enumerate(gains.items()):
-        L = _as_response(L, f"gains[{name!r}]")
+    for k, (name, L) in enumerate(data.items()):
         for i in range(L.shape[1]):
             ax.loglog(f, np.abs(L[:, i, i]), color=f"C{i}", ls=styles[k % 4],
                       label=f"{name} $L_{{{i + 1}{i + 1}}}$")
@@ -342,25 +576,53 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
         Frequencies [Hz].
     responses : dict of str -> ndarray, shape (N, p, m)
         Frequency responses from ground accelerations to absolute payload
-        accelerations (dimensionless), e.g. open loop and closed loops.
+        accelerations [-], e.g. open loop and closed loops.
     channels : list of (int, int)
-        ``(output, input)`` pairs to draw, one panel each.
+        ``(output, input)`` pairs (0-based) to draw, one panel each.
     labels : list of str, optional
-        Panel titles.
+        Panel titles, one per channel.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw in (default: a new one).
+    ylim : (float, float)
+        Limits of the transmissibility axis, ``0 < lo < hi``.
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``f`` or a response is not numeric (``f`` complex),
+        ``responses`` is not a dict, ``channels`` is not a list of integer
+        pairs, a label is not a string, ``fig`` is not a Figure or ``ylim``
+        not a pair.
+    ValueError
+        If ``f`` is empty, not 1-D, negative or not finite, a response is
+        not 3-D, not finite or has not one matrix per frequency,
+        ``channels`` is empty or has a pair out of range, ``labels`` does
+        not have one entry per channel, or ``ylim`` is not
+        ``0 < lo < hi``.
     """
     import matplotlib.pyplot as plt
 
-    f = as_frequencies(f, "f")
+    f = as_frequencies(f, "f", unit="Hz")
+    channels = _as_channels(channels)
+    data = {}
+    for name, H in _as_dict(responses, "responses").items():
+        H = _as_response(H, f"responses[{name!r}]")
+        _check_n(f, H, f"responses[{name!r}]")
+        for i, j in channels:
+            _check_channel(i, j, H, f"responses[{name!r}]")
+        data[name] = H
+    labels = as_names(labels, len(channels), "labels")
+    ylim = _as_lim(ylim, "ylim")
+    fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(3.3 * len(channels), 3.4))
     axes = fig.subplots(1, len(channels), sharey=True, squeeze=False)[0]
     for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
-        for k, (name, H) in enumerate(responses.items()):
-            H = _as_response(H, f"responses[{name!r}]")
+        for k, (name, H) in enumerate(data.items()):
             ax.loglog(f, np.abs(H[:, i, j]), color=f"C{k}", label=name)
         ax.set_xlabel(LABELS["freq"])
         ax.set_xlim(f[0], f[-1])
@@ -376,10 +638,19 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
 # ----------------------------------------------------------------------
 # Manipulators: joints, struts and frames (chapters 3 to 5)
 # ----------------------------------------------------------------------
+def _as_view(view):
+    """``(elevation, azimuth)`` [deg], two finite real numbers."""
+    if isinstance(view, (str, bytes)) or not hasattr(view, "__len__") \
+            or len(view) != 2:
+        raise TypeError(f"view must be a pair (elevation, azimuth) in deg, "
+                        f"got {view!r}")
+    return as_real(view[0], "view"), as_real(view[1], "view")
+
+
 def _frames_arg(frames, d):
     """Normalise ``frames`` to a list of (label, origin (d,), axes (d, d))."""
     out = []
-    for label, val in (frames or {}).items():
+    for label, val in _as_dict(frames or {}, "frames").items():
         if isinstance(val, tuple) and len(val) == 2:
             o, R = val
             R = as_array(R, f"frames[{label!r}] rotation", shape=(d, d))
@@ -421,7 +692,7 @@ def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
     b : array_like, shape (n, 2)
         Body-side joint points [m].
     s : array_like, shape (n, 2), optional
-        Strut directions, drawn as arrows of ``length`` from ``b``.
+        Strut directions [-], drawn as arrows of ``length`` from ``b``.
     a : array_like, shape (n, 2), optional
         Ground-side joint points [m]; the strut is drawn as a segment
         ``a -> b`` (with or without ``s``).
@@ -446,16 +717,23 @@ def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
 
     Raises
     ------
-    ValueError, TypeError
-        On arrays of the wrong shape or non-finite values.
+    ValueError
+        On arrays of the wrong shape or non-finite values, a zero-length
+        direction in ``s``, or a ``length`` that is not positive.
+    TypeError
+        If an array is not real and numeric, ``frames`` is not a dict,
+        ``length`` is not a real number, ``lines`` or ``labels`` is not a
+        bool, or ``ax`` is not an Axes.
     """
     b, s, a = _struts_arg(b, s, a, (2,))
     fr = _frames_arg(frames, 2)
     n = b.shape[0]
     if k is not None:
         k = as_array(k, "k", shape=(n,))
+    lines = as_bool(lines, "lines")
+    labels = as_bool(labels, "labels")
     pts, span = _extent(b, a, *[o for _, o, _ in fr])
-    L = float(length) if length else 0.2 * span
+    L = 0.2 * span if length is None else as_positive(length, "length")
     fig, ax = _fig_ax(ax, figsize=(5.5, 4.5))
     for i in range(n):
         c = f"C{i % 10}"
@@ -504,14 +782,14 @@ def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
     b : array_like, shape (n, 3)
         Body-side joint points [m].
     s : array_like, shape (n, 3), optional
-        Strut directions, drawn as arrows of ``length`` from ``b``.
+        Strut directions [-], drawn as arrows of ``length`` from ``b``.
     a : array_like, shape (n, 3), optional
         Ground-side joint points [m]; struts drawn as segments ``a -> b``
         (e.g. the legs of a Stewart platform).
     frames : dict of str -> origin (3,) or (origin, rotation (3, 3)), optional
         Frames drawn as labelled x (red), y (green), z (blue) triads.
     points : dict of str -> array_like (m, 3), optional
-        Other labelled points (e.g. spring attachment points).
+        Other labelled points [m] (e.g. spring attachment points).
     length : float, optional
         Arrow and triad length [m] (default: a fifth of the drawing).
     labels : bool
@@ -528,16 +806,24 @@ def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
 
     Raises
     ------
-    ValueError, TypeError
-        On arrays of the wrong shape, non-finite values, or a 2-D ``ax``.
+    ValueError
+        On arrays of the wrong shape or non-finite values, a zero-length
+        direction in ``s``, a ``length`` that is not positive, a ``view``
+        that is not finite, or an ``ax`` that is not a 3-D axes.
+    TypeError
+        If an array is not real and numeric, ``frames`` or ``points`` is
+        not a dict, ``length`` is not a real number, ``labels`` is not a
+        bool, or ``view`` is not a pair of real numbers.
     """
     import matplotlib.pyplot as plt
 
     b, s, a = _struts_arg(b, s, a, (3,))
     fr = _frames_arg(frames, 3)
     pts_extra = {lab: as_array(p, f"points[{lab!r}]", ndim=2, shape=(None, 3))
-                 for lab, p in (points or {}).items()}
+                 for lab, p in _as_dict(points or {}, "points").items()}
     n = b.shape[0]
+    labels = as_bool(labels, "labels")
+    view = _as_view(view)
     if ax is None:
         fig = plt.figure(figsize=(6, 5))
         ax = fig.add_subplot(projection="3d")
@@ -546,7 +832,7 @@ def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
             raise ValueError("ax must be a 3-D axes (projection='3d')")
         fig = ax.figure
     pts, span = _extent(b, a, *[o for _, o, _ in fr], *pts_extra.values())
-    L = float(length) if length else 0.2 * span
+    L = 0.2 * span if length is None else as_positive(length, "length")
     for i in range(n):
         c = f"C{i % 10}"
         if a is not None:
@@ -600,12 +886,15 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
     responses : dict of str -> ndarray, shape (N, p, m)
         Frequency responses to compare (e.g. open and closed loops).
     channels : list of (int, int)
-        ``(output, input)`` pairs, one panel each.
+        ``(output, input)`` pairs (0-based), one panel each.
     ylabels : list of str
         One y label (with units) per panel.
     labels : list of str, optional
         Panel titles.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw in (default: a new one).
     ylim : (float, float), optional
+        Magnitude limits, ``0 < lo < hi``.
 
     Returns
     -------
@@ -613,30 +902,41 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
 
     Raises
     ------
+    TypeError
+        If ``f`` or a response is not numeric (``f`` complex),
+        ``responses`` is not a dict, ``channels`` is not a list of integer
+        pairs, a label is not a string, ``fig`` is not a Figure or ``ylim``
+        not a pair.
     ValueError
-        If ``ylabels`` (or ``labels``) does not have one entry per channel,
-        or a channel is out of range.
+        If ``f`` is empty, not 1-D, negative or not finite, a response is
+        not 3-D, not finite or has not one matrix per frequency,
+        ``channels`` is empty or has a pair out of range, ``ylabels`` (or
+        ``labels``) does not have one entry per channel, or ``ylim`` is not
+        ``0 < lo < hi``.
     """
     import matplotlib.pyplot as plt
 
-    f = as_frequencies(f, "f")
-    channels = list(channels)
-    if len(ylabels) != len(channels):
-        raise ValueError(f"ylabels must have {len(channels)} entries (one per "
-                         f"channel), got {len(ylabels)}")
-    if labels is not None and len(labels) != len(channels):
-        raise ValueError(f"labels must have {len(channels)} entries, got "
-                         f"{len(labels)}")
+    f = as_frequencies(f, "f", unit="Hz")
+    channels = _as_channels(channels)
+    ylabels = as_names(ylabels, len(channels), "ylabels")
+    if ylabels is None:
+        raise TypeError("ylabels must be a list of str (one y label per "
+                        "channel), got None")
+    labels = as_names(labels, len(channels), "labels")
+    data = {}
+    for name, H in _as_dict(responses, "responses").items():
+        H = _as_response(H, f"responses[{name!r}]")
+        _check_n(f, H, f"responses[{name!r}]")
+        for i, j in channels:
+            _check_channel(i, j, H, f"responses[{name!r}]")
+        data[name] = H
+    ylim = _as_lim(ylim, "ylim")
+    fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(3.5 * len(channels), 3.4))
     axes = fig.subplots(1, len(channels), squeeze=False)[0]
     for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
-        for k, (name, H) in enumerate(responses.items()):
-            H = _as_response(H, f"responses[{name!r}]")
-            _check_n(f, H)
-            if not (0 <= i < H.shape[1] and 0 <= j < H.shape[2]):
-                raise ValueError(f"channel {(i, j)} is out of range for "
-                                 f"responses[{name!r}] of shape {H.shape}")
+        for k, (name, H) in enumerate(data.items()):
             ax.loglog(f, np.abs(H[:, i, j]), color=f"C{k}", label=name)
         ax.set_xlabel(LABELS["freq"])
         ax.set_ylabel(ylabels[a])
@@ -657,27 +957,45 @@ def diag_offdiag_bode(H, f, *, labels=None, ylabel=LABELS["acc_force"],
     Parameters
     ----------
     H : ndarray, complex, shape (N, n, n) or control.StateSpace
+        Frequency response (or the system, evaluated at ``2 pi f``).
     f : array_like, shape (N,)
         Frequencies [Hz].
     labels : list of str, optional
-        Names of the diagonal elements.
+        Names of the ``min(p, m)`` diagonal elements.
     ylabel : str
         Magnitude label with units.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw in (default: a new one).
     ylim : (float, float), optional
-        Magnitude limits.
+        Magnitude limits, ``0 < lo < hi``.
 
     Returns
     -------
     matplotlib.figure.Figure
         Two axes: magnitude (as :func:`diag_offdiag`) and phase [deg].
+
+    Raises
+    ------
+    TypeError
+        If ``f`` or ``H`` is not numeric (``f`` complex), a label is not a
+        string, ``fig`` is not a Figure or ``ylim`` not a pair.
+    ValueError
+        If ``f`` is empty, not 1-D, negative or not finite, ``H`` is not 3-D
+        or not finite, its number of frequencies differs from ``f``'s,
+        ``labels`` does not have one entry per diagonal element, ``ylim``
+        is not ``0 < lo < hi``, or ``2 pi f`` hits a pole of the system
+        (see :func:`decoupling.freqresp`).
     """
     import matplotlib.pyplot as plt
 
-    f = as_frequencies(f, "f")
+    f = as_frequencies(f, "f", unit="Hz")
     if hasattr(H, "A"):
         H = freqresp(H, 2 * np.pi * f)
     H = _as_response(H)
     _check_n(f, H)
+    labels = as_names(labels, min(H.shape[1], H.shape[2]), "labels")
+    ylim = _as_lim(ylim, "ylim")
+    fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(7, 5.2))
     ax_m, ax_p = fig.subplots(2, 1, sharex=True,
@@ -733,10 +1051,12 @@ def stewart_geometry(model=None, *, spring_bottom_z=None, ax=None,
     Raises
     ------
     TypeError
-        If ``model`` is not a 3-D :class:`decoupling.plants.RigidBodyModel`.
+        If ``model`` is not a 6-DoF (spatial)
+        :class:`decoupling.plants.RigidBodyModel`, ``spring_bottom_z`` is
+        not a real number, or ``view`` is not a pair of real numbers.
     ValueError
-        If ``spring_bottom_z`` is not finite, is not below the spring top
-        ends, or ``ax`` is not a 3-D axes.
+        If ``spring_bottom_z`` is not finite or is not below the spring top
+        ends, ``view`` is not finite, or ``ax`` is not a 3-D axes.
     """
     from . import plants
 
@@ -797,9 +1117,11 @@ def placement_map(pmap, *, fig=None, floor=1e-10, points=None):
     ----------
     pmap : decoupling.sweep.PlacementMap
         From :func:`decoupling.sweep.placement_map`.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw in (default: a new one).
     floor : float
-        Values below ``floor`` (perfect decoupling, round-off) are drawn in
-        the lowest colour; the colour bar says so.
+        Values below ``floor`` [-] (perfect decoupling, round-off) are drawn
+        in the lowest colour; the colour bar says so.
     points : dict of str -> (la, ha), optional
         Geometries to mark [m]; default the report's nominal, "moved
         actuators" (section 1.11) and combined-decoupling (1.12.3) points.
@@ -807,19 +1129,33 @@ def placement_map(pmap, *, fig=None, floor=1e-10, points=None):
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``pmap`` is not a :class:`decoupling.sweep.PlacementMap`,
+        ``floor`` is not a real number, ``points`` is not a dict of real
+        pairs, or ``fig`` is not a Figure.
+    ValueError
+        If ``floor`` is not positive and finite, or a point is not a
+        finite pair ``(la, ha)``.
     """
     import matplotlib.pyplot as plt
     from matplotlib.colors import LogNorm
 
     from . import sweep
 
-    floor = float(floor)
-    if not floor > 0:
-        raise ValueError(f"floor must be > 0, got {floor}")
+    if not isinstance(pmap, sweep.PlacementMap):
+        raise TypeError(f"pmap must be a sweep.PlacementMap (from "
+                        f"sweep.placement_map), got {type(pmap).__name__}")
+    floor = as_positive(floor, "floor")
     if points is None:
         points = {"nominal (1.2)": sweep.NOMINAL,
                   "moved actuators (1.11)": sweep.MOVED,
                   "combined decoupling (1.12.3)": sweep.COMBINED}
+    points = {lab: tuple(as_array(v, f"points[{lab!r}]", shape=(2,)))
+              for lab, v in _as_dict(points, "points").items()}
+    fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(9.5, 7.4))
     axes = fig.subplots(2, 2, sharex=True, sharey=True)
@@ -873,28 +1209,66 @@ def placement_detail(detail, *, pmap=None, fig=None):
     Parameters
     ----------
     detail : dict
-        From :func:`decoupling.sweep.geometry_detail`.
+        From :func:`decoupling.sweep.geometry_detail` (keys ``"la"``,
+        ``"ha"`` [m], ``"f"``, ``"fc"`` [Hz], ``"radii"``,
+        ``"rga_number"`` are used).
     pmap : decoupling.sweep.PlacementMap, optional
         If given, a third panel shows its SVD Gershgorin map with the
         geometry marked.
+    fig : matplotlib.figure.Figure, optional
+        Figure to draw in (default: a new one).
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``detail`` is not a dict, ``pmap`` is neither ``None`` nor a
+        :class:`decoupling.sweep.PlacementMap`, ``fig`` is not a Figure, or
+        an entry of ``detail`` has the wrong type (``la``, ``ha``, ``fc`` and
+        the RGA-numbers must be real numbers; ``f`` and ``radii`` as for
+        :func:`gershgorin`).
+    ValueError
+        If ``detail`` lacks one of the keys above, or an entry has a bad
+        value (non-finite ``la``/``ha``, ``fc`` not positive; ``f`` and
+        ``radii`` as for :func:`gershgorin`).
     """
     import matplotlib.pyplot as plt
     from matplotlib.colors import LogNorm
     from matplotlib.patches import Rectangle
 
-    from . import plants
+    from . import plants, sweep
 
+    if not isinstance(detail, Mapping):
+        raise TypeError(f"detail must be a dict (from sweep.geometry_detail), "
+                        f"got {type(detail).__name__}")
+    missing = [k for k in ("la", "ha", "f", "fc", "radii", "rga_number")
+               if k not in detail]
+    if missing:
+        raise ValueError(f"detail must be a dict from sweep.geometry_detail; "
+                         f"it lacks the key(s) {missing}")
+    if pmap is not None and not isinstance(pmap, sweep.PlacementMap):
+        raise TypeError(f"pmap must be a sweep.PlacementMap or None, got "
+                        f"{type(pmap).__name__}")
+    la = as_real(detail["la"], "detail['la']")
+    ha = as_real(detail["ha"], "detail['ha']")
+    fc = as_positive(detail["fc"], "detail['fc']")
+    rga_n = _as_dict(detail["rga_number"], "detail['rga_number']")
+    missing = [k for k in ("Jacobian", "SVD") if k not in rga_n]
+    if missing:
+        raise ValueError(f"detail['rga_number'] lacks the key(s) {missing}")
+    rga_j = as_real(rga_n["Jacobian"], "detail['rga_number']['Jacobian']")
+    rga_s = as_real(rga_n["SVD"], "detail['rga_number']['SVD']")
+    fig = _check_fig(fig)
     ncol = 3 if pmap is not None else 2
     if fig is None:
         fig = plt.figure(figsize=(3.6 * ncol + 1, 3.8))
     axes = fig.subplots(1, ncol, gridspec_kw={"width_ratios": [1, 1.6] +
                                               ([1.3] if pmap is not None else [])})
-    p = plants.gravimeter_parameters(la=detail["la"], ha=detail["ha"])
-    model = plants.gravimeter_model(la=detail["la"], ha=detail["ha"])
+    p = plants.gravimeter_parameters(la=la, ha=ha)
+    model = plants.gravimeter_model(la=la, ha=ha)
     b, s = model.actuator_points, model.actuator_dirs
     ax = axes[0]
     ax.add_patch(Rectangle((-p["l"] / 2, -p["h"] / 2), p["l"], p["h"],
@@ -904,23 +1278,22 @@ def placement_detail(detail, *, pmap=None, fig=None):
     ax.plot(sp[:, 0], sp[:, 1], "^", color="k", ms=7, label="accelerometers")
     ax.legend(loc="upper center", fontsize=6, ncol=2)
     ax.set_aspect("equal")
-    ax.set_xlim(-p["l"] / 2 - p["deq"] - 0.15, max(p["l"] / 2, detail["la"]) + 0.15)
+    ax.set_xlim(-p["l"] / 2 - p["deq"] - 0.15, max(p["l"] / 2, la) + 0.15)
     ax.set_ylim(-p["h"] / 2 - p["deq"] - 0.15, p["h"] / 2 + 0.6)
-    ax.set_title(f"$l_a$ = {detail['la']:.3g} m, $h_a$ = {detail['ha']:.3g} m",
+    ax.set_title(f"$l_a$ = {la:.3g} m, $h_a$ = {ha:.3g} m",
                  fontsize=8)
     ax.set_xlabel(LABELS["x"])
     ax.set_ylabel(LABELS["y"])
     gershgorin(detail["f"], detail["radii"], ax=axes[1], ylim=(1e-6, 1e3))
     axes[1].set_title("RGA-number at {:g} Hz: Jacobian {:.2g}, SVD {:.2g}".format(
-        detail["fc"], detail["rga_number"]["Jacobian"],
-        detail["rga_number"]["SVD"]), fontsize=8)
+        fc, rga_j, rga_s), fontsize=8)
     if pmap is not None:
         ax = axes[2]
         Z = np.ma.maximum(pmap.gershgorin_svd, 1e-6)
         mesh = ax.pcolormesh(pmap.la, pmap.ha, Z, norm=LogNorm(), shading="nearest",
                              rasterized=True)
         fig.colorbar(mesh, ax=ax, label="max Gershgorin radius [-]")
-        ax.plot(detail["la"], detail["ha"], "*", color="C3", mec="w", ms=11)
+        ax.plot(la, ha, "*", color="C3", mec="w", ms=11)
         ax.set_title("SVD: max Gershgorin radius", fontsize=8)
         ax.set_xlabel(r"$l_a$ [m]")
         ax.set_ylabel(r"$h_a$ [m]")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validate import as_array, as_int, as_names
+from ._validate import as_array, as_bool, as_int, as_names
 
 __all__ = ["fmt_number", "matrix_markdown", "compare", "comparison_markdown",
            "comparison_table", "Agreement"]
@@ -16,6 +16,18 @@ __all__ = ["fmt_number", "matrix_markdown", "compare", "comparison_markdown",
 
 def fmt_number(x, sig: int = 3) -> str:
     """Format a number with ``sig`` significant digits (``0`` stays ``0``).
+
+    Parameters
+    ----------
+    x : int, float or complex
+        The number (a python or numpy scalar, or an array of one value).
+    sig : int
+        Significant digits, >= 1.
+
+    Returns
+    -------
+    str
+        ``"a+bj"`` for a complex number with a non-zero imaginary part.
 
     Raises
     ------
@@ -79,10 +91,27 @@ def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None) -> str:
 
 
 class Agreement(dict):
-    """Result of :func:`compare`: a dict with a readable ``str``."""
+    """Result of :func:`compare`: a dict with a readable ``str``.
+
+    ``str(agreement)`` is its ``"text"`` (the dict's own ``repr`` if it has
+    no ``"text"``).
+
+    Parameters
+    ----------
+    *args, **kwargs
+        As :class:`dict`; :func:`compare` gives the keys ``ok``,
+        ``max_error``, ``flipped``, ``computed`` and ``text``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :class:`dict` for arguments that are not a mapping or pairs;
+        the keys and values are not checked (build it with
+        :func:`compare`).
+    """
 
     def __str__(self):
-        return self["text"]
+        return self["text"] if "text" in self else dict.__repr__(self)
 
 
 def compare(computed, reported, *, decimals=None, sig=None, up_to_column_signs=False):
@@ -106,13 +135,33 @@ def compare(computed, reported, *, decimals=None, sig=None, up_to_column_signs=F
     Returns
     -------
     Agreement
-        Keys ``ok`` (bool), ``max_error`` (float), ``flipped`` (list of
-        0-based columns flipped), ``computed`` (possibly flipped), ``text``.
+        Keys ``ok`` (bool), ``max_error`` (float, in the units of the
+        matrices), ``flipped`` (list of 0-based columns flipped),
+        ``computed`` (possibly flipped), ``text``.
+
+    Raises
+    ------
+    TypeError
+        If ``computed`` or ``reported`` is not a real numeric array,
+        ``decimals`` or ``sig`` is not an integer, or
+        ``up_to_column_signs`` is not a bool.
+    ValueError
+        If ``computed`` or ``reported`` is not a finite non-empty 2-D array,
+        their shapes differ, ``decimals < 0`` or ``sig < 1``, or not exactly
+        one of ``decimals`` and ``sig`` is given.
     """
     C = np.array(as_array(computed, "computed", ndim=2), dtype=float)
     R = as_array(reported, "reported", ndim=2)
     if C.shape != R.shape:
         raise ValueError(f"computed has shape {C.shape} but reported has {R.shape}")
+    if decimals is not None and sig is not None:
+        raise ValueError(f"give decimals or sig, not both (got decimals="
+                         f"{decimals!r}, sig={sig!r})")
+    if decimals is not None:
+        decimals = as_int(decimals, "decimals", minimum=0)
+    if sig is not None:
+        sig = as_int(sig, "sig", minimum=1)
+    up_to_column_signs = as_bool(up_to_column_signs, "up_to_column_signs")
     flipped = []
     if up_to_column_signs:
         for j in range(C.shape[1]):
@@ -129,7 +178,7 @@ def compare(computed, reported, *, decimals=None, sig=None, up_to_column_signs=F
         ok = bool(np.all(err <= 0.5 * scale * (1 + 1e-9)))
         how = f"to the printed {sig} significant digits"
     else:
-        raise ValueError("give decimals or sig")
+        raise ValueError("give decimals or sig (the printed precision)")
     text = ("agrees " if ok else "does NOT agree ") + how
     text += f" (largest difference {err.max():.2g})"
     if flipped:
@@ -142,10 +191,28 @@ def compare(computed, reported, *, decimals=None, sig=None, up_to_column_signs=F
 def comparison_markdown(computed, reported, *, sig=3, **kw) -> str:
     """Two Markdown tables (report | this book) and the agreement sentence.
 
+    Parameters
+    ----------
+    computed, reported : array_like, shape (p, m)
+        Our value and the report's printed one (see :func:`compare`).
+    sig : int
+        Significant digits of both tables.
+    **kw
+        Passed to :func:`compare`: ``decimals`` (the report's printed
+        precision; required, since ``sig`` here is the tables' own) and
+        ``up_to_column_signs``.
+
     Returns
     -------
     str
         Markdown with the report's table, ours, and :func:`compare`'s text.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`compare` (bad matrices, shapes that differ, bad or
+        missing precision), as :func:`matrix_markdown` (``sig`` not an
+        integer >= 1); ``TypeError`` also for an unknown keyword in ``kw``.
     """
     res = compare(computed, reported, **kw)
     return ("**Report**\n\n" + matrix_markdown(reported, sig=sig) +
@@ -175,6 +242,13 @@ def comparison_table(computed, reported, *, sig=3, **kw):
         Markdown table with columns ``report 1..m`` and ``book 1..m``.
     agreement : Agreement
         See :func:`compare`.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`compare` (bad matrices, shapes that differ, bad or
+        missing precision) and :func:`fmt_number` (``sig`` not an integer
+        >= 1); ``TypeError`` also for an unknown keyword in ``kw``.
     """
     if "sig_report" in kw:
         kw["sig"] = kw.pop("sig_report")

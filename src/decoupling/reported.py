@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._validate import as_positive, as_real
+
 __all__ = [
     "GRAVIMETER_POLES", "TABLE_1_1", "TABLE_1_2_U", "TABLE_1_3_V",
     "gravimeter_ja", "gravimeter_jt",
@@ -49,12 +51,53 @@ TABLE_1_3_V = _frozen([[-0.79, 0.11, -0.6],
 
 
 def gravimeter_ja(l=1.0, h=1.7):
-    """Section 1.4's printed sensor Jacobian ``Ja`` (Rz clockwise), shape (4, 3)."""
+    """Section 1.4's printed sensor Jacobian ``Ja`` (Rz clockwise).
+
+    Parameters
+    ----------
+    l, h : float
+        Length and height of the gravimeter's mass [m], > 0.
+
+    Returns
+    -------
+    ndarray, shape (4, 3)
+        Rows ``Ax1, Ay1, Ax2, Ay2``, columns ``x, y, Rz`` [-, -, m].
+
+    Raises
+    ------
+    TypeError
+        If ``l`` or ``h`` is not a real number.
+    ValueError
+        If ``l`` or ``h`` is not finite and positive.
+    """
+    l = as_positive(l, "l")
+    h = as_positive(h, "h")
     return np.array([[1, 0, -h / 2], [0, 1, l / 2], [1, 0, h / 2], [0, 1, 0]], float)
 
 
 def gravimeter_jt(la=0.5, ha=0.85):
-    """Section 1.4's printed actuator Jacobian ``Jt`` (Rz clockwise), shape (3, 3)."""
+    """Section 1.4's printed actuator Jacobian ``Jt`` (Rz clockwise).
+
+    Parameters
+    ----------
+    la, ha : float
+        Positions of the vertical struts (``x = -la, +la``) and height of
+        the horizontal strut (``y = -ha``) [m], any sign.
+
+    Returns
+    -------
+    ndarray, shape (3, 3)
+        Rows are struts, columns ``x, y, Rz`` [-, -, m].
+
+    Raises
+    ------
+    TypeError
+        If ``la`` or ``ha`` is not a real number.
+    ValueError
+        If ``la`` or ``ha`` is not finite.
+    """
+    la = as_real(la, "la")
+    ha = as_real(ha, "ha")
     return np.array([[1, 0, -ha], [0, 1, la], [0, 1, -la]], float)
 
 

@@ -46,7 +46,7 @@ import numbers
 
 import numpy as np
 
-from ._validate import as_positive
+from ._validate import as_bool, as_nonnegative, as_positive
 
 __all__ = [
     "block_diagram",
@@ -65,6 +65,19 @@ _KINDS = ("block", "sum", "node", "branch")
 # ----------------------------------------------------------------------
 # validation helpers
 # ----------------------------------------------------------------------
+def _new_or_given(ax, figsize=None):
+    """``(fig, ax)``: a new figure if ``ax`` is None, else ``ax``'s."""
+    import matplotlib.pyplot as plt
+    from matplotlib.axes import Axes
+
+    if ax is None:
+        return plt.subplots(figsize=figsize)
+    if not isinstance(ax, Axes):
+        raise TypeError(f"ax must be a matplotlib Axes or None, got "
+                        f"{type(ax).__name__}")
+    return ax.figure, ax
+
+
 def _point(p, name):
     try:
         arr = np.asarray(p, dtype=float)
@@ -314,10 +327,12 @@ def block_diagram(blocks, wires, *, groups=(), ax=None, title=None,
     ------
     TypeError
         If ``blocks``, ``wires`` or ``groups`` are not sequences of dicts,
-        or a label is not a string.
+        a label is not a string, ``margin`` or ``scale`` is not a real
+        number, or ``ax`` is not an Axes.
     ValueError
         On an unknown key, a duplicate or unknown block name, a bad kind,
-        a non-finite position or a non-positive size.
+        a non-finite position or a non-positive size, ``margin < 0`` or
+        ``scale <= 0``.
 
     Examples
     --------
@@ -328,8 +343,6 @@ def block_diagram(blocks, wires, *, groups=(), ax=None, title=None,
     ...     [{"src": "in", "dst": "G", "label": r"$\\tau$"},
     ...      {"src": "G", "dst": "out", "label": "$a$"}])
     """
-    import matplotlib.pyplot as plt
-
     B = _check_blocks(blocks)
     if isinstance(wires, (dict, str)):
         raise TypeError(f"wires must be a sequence of dicts, got "
@@ -338,12 +351,10 @@ def block_diagram(blocks, wires, *, groups=(), ax=None, title=None,
         raise TypeError(f"groups must be a sequence of dicts, got "
                         f"{type(groups).__name__}")
     scale = as_positive(scale, "scale")
+    margin = as_nonnegative(margin, "margin")
     pts = [b["xy"] + s * np.array([b["w"], b["h"]]) / 2
            for b in B.values() for s in (-1, 1)]
-    if ax is None:
-        fig, ax = plt.subplots()
-    else:
-        fig = ax.figure
+    fig, ax = _new_or_given(ax)
     for b in B.values():
         _draw_block(ax, b)
     for i, w in enumerate(wires):
@@ -394,10 +405,13 @@ def chain_diagram(labels, signals, *, group=None, group_label=None, ax=None,
         Indices of the blocks to frame with a dashed line (``True``: all).
     group_label : str, optional
         Label of the frame (e.g. ``r"$\\mathbf{G}_x$"``).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure if None).
     spacing : float
-        Distance between block centres [diagram units].
+        Distance between block centres [diagram units], > 0.
     size : (float, float)
-        Block size.
+        Block size (width, height) [diagram units].
+    title : str, optional
 
     Returns
     -------
@@ -466,6 +480,14 @@ def feedback_diagram(labels, signals, *, controller=0, reference=None,
         decoupling matrices, the full controller implemented on the
         actuators).
     group_label : str, optional
+        Label of the frame.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure if None).
+    spacing : float
+        Distance between block centres [diagram units], > 0.
+    size : (float, float)
+        Block size (width, height) [diagram units].
+    title : str, optional
 
     Returns
     -------
@@ -475,7 +497,8 @@ def feedback_diagram(labels, signals, *, controller=0, reference=None,
     ------
     TypeError, ValueError
         As :func:`chain_diagram`; ``len(signals)`` must equal
-        ``len(labels)``.
+        ``len(labels)``, and ``controller`` must be an integer index of a
+        block (``ValueError`` otherwise).
     """
     labels = _check_labels(labels, "labels")
     signals = _check_labels(signals, "signals")
@@ -544,6 +567,8 @@ def plant_block(inputs, outputs, *, label="$G$", ax=None, width=1.4,
         for a trailing index (``"Ax1"`` -> ``$A_{x1}$``).
     label : str
         Label inside the block.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw on (a new figure if None).
     width, pitch, wire : float
         Block width, distance between wires, wire length [diagram units].
     input_title, output_title : str, optional
@@ -790,11 +815,15 @@ def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
 
     Raises
     ------
-    TypeError, ValueError
-        For unknown or bad parameters, or a frame origin that is not a
-        finite pair.
+    TypeError
+        For an unknown or non-numeric parameter, ``frames`` that is not a
+        dict, a non-numeric frame origin, ``annotate`` or ``sensors`` not a
+        bool, or ``ax`` that is not an Axes.
+    ValueError
+        For a bad parameter value (see
+        :func:`decoupling.plants.gravimeter_parameters`) or a frame origin
+        that is not a finite pair [m].
     """
-    import matplotlib.pyplot as plt
     from matplotlib.patches import Rectangle
 
     from . import plants
@@ -808,10 +837,9 @@ def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
         raise TypeError(f"frames must be a dict name -> (x, y), got "
                         f"{type(frames).__name__}")
     frames = {str(k): _point(v, f"frames[{k!r}]") for k, v in frames.items()}
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(4.2 + 2.2 * l, 4.2 + 2.2 * h))
-    else:
-        fig = ax.figure
+    annotate = as_bool(annotate, "annotate")
+    sensors = as_bool(sensors, "sensors")
+    fig, ax = _new_or_given(ax, figsize=(4.2 + 2.2 * l, 4.2 + 2.2 * h))
     ax.add_patch(Rectangle((-l / 2, -h / 2), l, h, fc="0.92", ec="k", lw=1.5,
                            zorder=1))
     # struts from the model: body point b_i, direction s_i, ground end b - deq s
@@ -885,18 +913,17 @@ def strut(*, ax=None, **overrides):
 
     Raises
     ------
-    TypeError, ValueError
-        For unknown or bad parameters.
+    TypeError
+        For an unknown or non-numeric parameter, or ``ax`` that is not an
+        Axes.
+    ValueError
+        For a bad parameter value (see
+        :func:`decoupling.plants.gravimeter_parameters`).
     """
-    import matplotlib.pyplot as plt
-
     from . import plants
 
     p = plants.gravimeter_parameters(**overrides)
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(5.0, 3.2))
-    else:
-        fig = ax.figure
+    fig, ax = _new_or_given(ax, figsize=(5.0, 3.2))
     L = 1.0
     _strut_symbol(ax, (0.0, 0.0), (0.0, L), scale=2.6, annotate=True,
                   fontsize=9, k=f"$k$ = {p['k']:.6g} N/m",

@@ -17,7 +17,7 @@ import numpy as np
 from . import decouple, design, metrics, plants
 from ._freqresp import freqresp
 from ._lti import transform
-from ._validate import as_frequencies, as_positive, as_statespace
+from ._validate import as_frequencies, as_int, as_positive, as_statespace
 
 __all__ = ["Study", "compare_architectures", "gravimeter", "stewart_platform",
            "findings"]
@@ -28,17 +28,39 @@ class Study:
     """Result of :func:`compare_architectures` (all systems are
     :class:`control.StateSpace` with named signals).
 
-    Attributes
+    Each parameter is also an attribute of the same name.
+
+    Parameters
     ----------
-    G : actuators -> sensors plant
-    Gx : Jacobian-decoupled plant (cartesian forces -> cartesian motion)
-    Gsvd : SVD-decoupled plant, square
-    U, S, V : SVD of the real approximation of ``G(j 2 pi f_svd)``
-    K_cen, K_svd : diagonal controllers of ``Gx`` and ``Gsvd``
-    T_ol, T_cen, T_svd : ground accelerations -> absolute payload
-        accelerations (transmissibility): open loop, centralized (Jacobian)
-        control, SVD control
-    fc, f_svd, f0 : crossover, SVD and controller-pole frequencies [Hz]
+    name : str
+        Name of the plant, e.g. ``"gravimeter"``.
+    G : control.StateSpace
+        Actuators [N] -> sensors [m/s^2, rad/s^2] plant.
+    Gx : control.StateSpace
+        Jacobian-decoupled plant (cartesian forces [N, N m] -> cartesian
+        accelerations [m/s^2, rad/s^2]).
+    Gsvd : control.StateSpace
+        SVD-decoupled plant, square.
+    U, S, V : ndarray
+        SVD of the real approximation of ``G(j 2 pi f_svd)`` (``U``, ``V``
+        [-]; ``S`` in the units of ``G``, e.g. [m/s^2/N]).
+    K_cen, K_svd : control.StateSpace
+        Diagonal controllers of ``Gx`` and ``Gsvd``.
+    T_ol, T_cen, T_svd : control.StateSpace
+        Ground accelerations -> absolute payload accelerations
+        (transmissibility [-]): open loop, centralized (Jacobian) control,
+        SVD control.
+    fc, f_svd, f0 : float
+        Crossover, SVD and controller-pole frequencies [Hz].
+
+    Raises
+    ------
+    TypeError
+        If a field is missing or unknown (the dataclass constructor); the
+        values are not checked (build a study with
+        :func:`compare_architectures`).
+    dataclasses.FrozenInstanceError
+        On assignment to a field (the dataclass is frozen).
     """
 
     name: str
@@ -66,11 +88,13 @@ def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
     Parameters
     ----------
     G : control.StateSpace
-        Plant from the ``m`` actuator forces to the ``p >= m`` sensors.
+        Plant from the ``m`` actuator forces [N] to the ``p >= m`` sensors
+        (accelerations [m/s^2, rad/s^2]).
     Gd : control.StateSpace
-        The same plant with ground-acceleration inputs first, then the
-        actuators; outputs: the absolute accelerations of the payload first
-        (performance), then the sensors (named as in ``G``). If the sensors
+        The same plant with ground-acceleration inputs [m/s^2, rad/s^2]
+        first, then the actuators; outputs: the absolute accelerations of
+        the payload first (performance), then the sensors (named as in
+        ``G``). If the sensors
         are the performance outputs themselves (as the Stewart platform's
         inertial unit), give ``Gd`` with only those outputs.
     Ja : array_like, shape (p, n) or None
@@ -88,6 +112,8 @@ def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
     n_performance : int, optional
         Number of performance outputs of ``Gd``; default its number of ground
         inputs.
+    name : str
+        Name of the study.
 
     Returns
     -------
@@ -95,21 +121,44 @@ def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
 
     Raises
     ------
-    TypeError, ValueError
-        On non-LTI plants, non-positive frequencies or mismatched signal
-        names (see :func:`decoupling.design.close_loop`).
+    TypeError
+        If ``G`` or ``Gd`` is not an LTI system, a frequency is not a real
+        number, ``n_performance`` is not an integer, ``name`` is not a
+        string, or a Jacobian or a signal name has the wrong type (see
+        :func:`decoupling.decouple.jacobian_decoupled_plant`).
+    ValueError
+        If ``fc``, ``f_svd`` or ``f0`` is not positive and finite, ``Gd``
+        does not have the ground inputs then the actuators of ``G``,
+        ``n_performance`` is not between 1 and the number of outputs of
+        ``Gd``, a Jacobian has the wrong shape or no full rank (see
+        :func:`decoupling.decouple.jacobian_decoupled_plant`), ``G(j 2 pi
+        f_svd)`` is singular (see :func:`decoupling.decouple.svd_decoupling`),
+        or the signal names do not match (see
+        :func:`decoupling.design.close_loop`).
+
+    Warns
+    -----
+    RuntimeWarning
+        From :func:`decoupling.decouple.svd_decoupling`, when the SVD
+        decoupling at ``f_svd`` is weak.
     """
     G = as_statespace(G)
     Gd = as_statespace(Gd, "Gd")
     fc = as_positive(fc, "fc")
     f_svd = fc if f_svd is None else as_positive(f_svd, "f_svd")
     f0 = as_positive(f0, "f0")
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a str, got {type(name).__name__}")
     sensors, actuators = list(G.output_labels), list(G.input_labels)
     n_ground = Gd.ninputs - G.ninputs
     if n_ground <= 0 or list(Gd.input_labels)[n_ground:] != actuators:
         raise ValueError(f"Gd must have ground inputs then the actuators "
                          f"{actuators}, got {list(Gd.input_labels)}")
-    n_perf = n_ground if n_performance is None else int(n_performance)
+    n_perf = n_ground if n_performance is None else as_int(
+        n_performance, "n_performance", minimum=1)
+    if n_perf > Gd.noutputs:
+        raise ValueError(f"n_performance must be at most the {Gd.noutputs} "
+                         f"outputs of Gd, got {n_perf}")
     perf = list(Gd.output_labels)[:n_perf]
     if list(Gd.output_labels)[-len(sensors):] != sensors or Gd.noutputs == n_perf:
         # the sensors are the performance outputs: duplicate them
@@ -139,9 +188,45 @@ def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
 
 
 def gravimeter(*, fc=10.0, f_svd=None, f0=0.1, **overrides) -> Study:
-    """The report's gravimeter study (sections 1.4-1.10): crossover and SVD
-    at 10 Hz, controller pole at 0.1 Hz; ``overrides`` go to
-    :func:`decoupling.plants.gravimeter` (e.g. ``c=500.0``)."""
+    """The report's gravimeter study (sections 1.4-1.10).
+
+    Crossover and SVD at 10 Hz, controller pole at 0.1 Hz, by default.
+
+    Parameters
+    ----------
+    fc : float
+        Crossover frequency [Hz], > 0.
+    f_svd : float, optional
+        Frequency of the SVD's real approximation [Hz], > 0; default ``fc``.
+    f0 : float
+        Pole of the low-pass controllers [Hz], > 0.
+    **overrides : float
+        Gravimeter parameters for :func:`decoupling.plants.gravimeter_model`
+        (e.g. ``c=500.0`` [N/(m/s)]).
+
+    Returns
+    -------
+    Study
+
+    Raises
+    ------
+    TypeError
+        For an unknown or non-numeric parameter (see
+        :func:`decoupling.plants.gravimeter_parameters`), or a frequency
+        that is not a real number (see :func:`compare_architectures`).
+    ValueError
+        For a bad parameter value (see
+        :func:`decoupling.plants.gravimeter_parameters`), a frequency that
+        is not positive and finite, or a geometry that cannot be decoupled
+        (e.g. ``la=0``: the actuator Jacobian has no full rank; see
+        :func:`compare_architectures`).
+
+    Warns
+    -----
+    RuntimeWarning
+        When the SVD decoupling at ``f_svd`` is weak (see
+        :func:`decoupling.decouple.svd_decoupling`).
+    """
     model = plants.gravimeter_model(**overrides)
     return compare_architectures(
         model.statespace(), model.statespace(disturbances=True),
@@ -151,8 +236,45 @@ def gravimeter(*, fc=10.0, f_svd=None, f0=0.1, **overrides) -> Study:
 
 
 def stewart_platform(*, fc=80.0, f_svd=30.0, f0=0.1, **overrides) -> Study:
-    """The report's Stewart-platform study (section 5): SVD at 30 Hz,
-    crossover at 80 Hz, controller pole at 0.1 Hz."""
+    """The report's Stewart-platform study (section 5).
+
+    SVD at 30 Hz, crossover at 80 Hz, controller pole at 0.1 Hz, by
+    default.
+
+    Parameters
+    ----------
+    fc : float
+        Crossover frequency [Hz], > 0.
+    f_svd : float
+        Frequency of the SVD's real approximation [Hz], > 0.
+    f0 : float
+        Pole of the low-pass controllers [Hz], > 0.
+    **overrides
+        Stewart platform parameters for
+        :func:`decoupling.plants.stewart_model` (e.g. ``kz=500.0`` [N/m]).
+
+    Returns
+    -------
+    Study
+
+    Raises
+    ------
+    TypeError
+        For an unknown or non-numeric parameter (see
+        :func:`decoupling.plants.stewart_model`), or a frequency that is not
+        a real number (see :func:`compare_architectures`).
+    ValueError
+        For a bad parameter value (see
+        :func:`decoupling.plants.stewart_model`), a frequency that is not
+        positive and finite, or legs that cannot be decoupled (see
+        :func:`compare_architectures`).
+
+    Warns
+    -----
+    RuntimeWarning
+        When the SVD decoupling at ``f_svd`` is weak (see
+        :func:`decoupling.decouple.svd_decoupling`).
+    """
     model = plants.stewart_model(**overrides)
     G = plants.stewart_platform(**overrides)
     Gd = plants.stewart_platform(disturbances=True, **overrides)
@@ -168,13 +290,16 @@ def findings(study: Study, *, band=(0.5, 2.0), f_points=(1.0, 5.0), n=200):
     Parameters
     ----------
     study : Study
+        From :func:`compare_architectures`, :func:`gravimeter` or
+        :func:`stewart_platform`.
     band : (float, float)
-        Band around the crossover, as multiples of ``fc``, over which the
+        Band around the crossover, as multiples of ``fc`` [-], over which the
         largest Gershgorin radius is taken.
     f_points : sequence of float
-        Frequencies [Hz] at which the transmissibility reduction is given.
+        Frequencies [Hz], > 0, at which the transmissibility reduction is
+        given.
     n : int
-        Number of frequencies in the band.
+        Number of frequencies in the band, >= 1.
 
     Returns
     -------
@@ -183,14 +308,34 @@ def findings(study: Study, *, band=(0.5, 2.0), f_points=(1.0, 5.0), n=200):
         ``"max Gershgorin radius"`` (over the band),
         ``"max Gershgorin radius at 10 fc"``, ``"RGA-number at fc"`` and, for each
         frequency ``f``, ``"T reduction at f Hz"``: the worst (largest)
-        ratio ``|T_cl| / |T_ol|`` over the diagonal (direct) transmissibilities
+        ratio ``|T_cl| / |T_ol|`` [-] over the diagonal (direct) transmissibilities
         (below 1 means the loop isolates).
+
+    Raises
+    ------
+    TypeError
+        If ``study`` is not a :class:`Study`, ``band`` is not a pair of real
+        numbers, ``f_points`` is not real and numeric, or ``n`` is not an
+        integer.
+    ValueError
+        If ``band`` is not ``(lo, hi)`` with ``0 < lo < hi`` finite,
+        ``f_points`` is empty, not 1-D, not finite or not positive, or
+        ``n < 1``.
     """
-    lo, hi = band
-    if not (0 < lo < hi):
+    if not isinstance(study, Study):
+        raise TypeError(f"study must be a Study (from compare_architectures), "
+                        f"got {type(study).__name__}")
+    if isinstance(band, (str, bytes)) or not hasattr(band, "__len__") \
+            or len(band) != 2:
+        raise TypeError(f"band must be a pair (lo, hi) of multiples of fc, "
+                        f"got {band!r}")
+    lo, hi = (as_positive(v, "band") for v in band)
+    if not lo < hi:
         raise ValueError(f"band must be (lo, hi) with 0 < lo < hi, got {band}")
-    fp = as_frequencies(f_points, "f_points", allow_zero=False)
-    f = study.fc * np.geomspace(lo, hi, int(n))
+    fp = as_frequencies(f_points, "f_points", allow_zero=False,
+                        unit="Hz")
+    n = as_int(n, "n", minimum=1)
+    f = study.fc * np.geomspace(lo, hi, n)
     w = 2 * np.pi * f
     wp = 2 * np.pi * fp
     T_ol = np.abs(np.diagonal(freqresp(study.T_ol, wp), axis1=1, axis2=2))

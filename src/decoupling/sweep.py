@@ -48,7 +48,7 @@ import numpy as np
 
 from . import decouple, metrics, plants
 from ._freqresp import MODAL_COND_LIMIT
-from ._validate import as_array, as_frequencies, as_positive
+from ._validate import as_array, as_frequencies, as_positive, as_real
 
 __all__ = [
     "PlacementMap",
@@ -295,7 +295,10 @@ def decoupled_responses(la, ha, omega, *, wc=2 * np.pi * 10, **overrides):
 class PlacementMap:
     """Decoupling quality over a grid of actuator positions.
 
-    Attributes
+    Built by :func:`placement_map`; each parameter is also an attribute of
+    the same name.
+
+    Parameters
     ----------
     la : ndarray, shape (nla,)
         Horizontal positions of the vertical struts [m] (columns of maps).
@@ -318,6 +321,15 @@ class PlacementMap:
         modes that ``ha`` couples are tuned together.
     parameters : dict
         The gravimeter parameters used (with ``la``, ``ha`` nominal).
+
+    Raises
+    ------
+    TypeError
+        If a field without a default is missing, or a field is unknown (the
+        dataclass constructor); the values are not checked (build a map
+        with :func:`placement_map`).
+    dataclasses.FrozenInstanceError
+        On assignment to a field (the dataclass is frozen).
     """
 
     la: np.ndarray
@@ -333,7 +345,29 @@ class PlacementMap:
     parameters: dict = field(default_factory=dict)
 
     def at(self, la, ha) -> dict:
-        """The four scores at the grid point nearest to ``(la, ha)`` [m]."""
+        """The four scores at the grid point nearest to ``(la, ha)`` [m].
+
+        Parameters
+        ----------
+        la, ha : float
+            Actuator positions [m].
+
+        Returns
+        -------
+        dict
+            ``"la"``, ``"ha"`` of the grid point [m] and the four scores
+            (``"rga_jacobian"``, ...) there (masked for a degenerate
+            geometry).
+
+        Raises
+        ------
+        TypeError
+            If ``la`` or ``ha`` is not a real number.
+        ValueError
+            If ``la`` or ``ha`` is not finite.
+        """
+        la = as_real(la, "la")
+        ha = as_real(ha, "ha")
         i = int(np.argmin(np.abs(self.ha - ha)))
         j = int(np.argmin(np.abs(self.la - la)))
         return {"la": float(self.la[j]), "ha": float(self.ha[i]),
@@ -383,8 +417,8 @@ def placement_map(la=None, ha=None, *, f=None, fc: float = 10.0,
           else as_array(la, "la", ndim=1))
     ha = (np.linspace(-params["h"] / 2, params["h"] / 2, 61) if ha is None
           else as_array(ha, "ha", ndim=1))
-    f = np.logspace(0, 2, 500) if f is None else as_frequencies(f, "f",
-                                                               allow_zero=False)
+    f = np.logspace(0, 2, 500) if f is None else as_frequencies(
+        f, "f", allow_zero=False, unit="Hz")
     fc = as_positive(fc, "fc")
     LA, HA = np.meshgrid(la, ha)                            # (nha, nla)
     shape = LA.shape
@@ -445,12 +479,20 @@ def geometry_detail(la: float, ha: float, *, f=None, fc: float = 10.0,
 
     Raises
     ------
+    TypeError
+        If ``la`` or ``ha`` is not a real number, ``f`` is complex or not
+        numeric, ``fc`` is not a real number, or for an unknown or
+        non-numeric parameter.
     ValueError
-        For a degenerate geometry (the message gives the reason) or bad
-        parameters.
+        For a degenerate geometry (the message gives the reason), ``la`` or
+        ``ha`` not finite, ``f`` empty, not 1-D, not finite or not
+        positive, ``fc`` not positive and finite, or a bad parameter value.
     """
-    f = np.logspace(0, 2, 500) if f is None else as_frequencies(f, "f",
-                                                               allow_zero=False)
+    la = as_real(la, "la")
+    ha = as_real(ha, "ha")
+    fc = as_positive(fc, "fc")
+    f = np.logspace(0, 2, 500) if f is None else as_frequencies(
+        f, "f", allow_zero=False, unit="Hz")
     res = decoupled_responses([la], [ha], 2 * np.pi * f, wc=2 * np.pi * fc,
                               **overrides)
     if not res["valid"][0]:
@@ -474,13 +516,24 @@ def explorer(pmap: PlacementMap | None = None):
     Parameters
     ----------
     pmap : PlacementMap, optional
+        From :func:`placement_map`.
 
     Returns
     -------
     ipywidgets.interactive
         Display it in a notebook (a live kernel is needed to move the
         sliders; the static site shows the static maps instead).
+
+    Raises
+    ------
+    TypeError
+        If ``pmap`` is neither ``None`` nor a :class:`PlacementMap`.
+    ModuleNotFoundError
+        If ipywidgets (or IPython) is not installed.
     """
+    if pmap is not None and not isinstance(pmap, PlacementMap):
+        raise TypeError(f"pmap must be a PlacementMap (from placement_map) or "
+                        f"None, got {type(pmap).__name__}")
     import ipywidgets as widgets
     import matplotlib.pyplot as plt
     from IPython.display import display

@@ -566,6 +566,30 @@ def loop_gains(f, gains, *, ax=None, fc=None):
     return fig
 
 
+def _channel_responses(f, responses, channels):
+    """Check a dict of responses ``(N, p, m)`` against ``f`` and the
+    ``(output, input)`` channels; return it with arrays."""
+    data = {}
+    for name, H in _as_dict(responses, "responses").items():
+        H = _as_response(H, f"responses[{name!r}]")
+        _check_n(f, H, f"responses[{name!r}]")
+        for i, j in channels:
+            _check_channel(i, j, H, f"responses[{name!r}]")
+        data[name] = H
+    return data
+
+
+def _draw_channels(axes, f, data, channels, labels):
+    """One panel per channel: the magnitude of every response, log-log."""
+    for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
+        for k, (name, H) in enumerate(data.items()):
+            ax.loglog(f, np.abs(H[:, i, j]), color=f"C{k}", label=name)
+        ax.set_xlabel(LABELS["freq"])
+        ax.set_xlim(f[0], f[-1])
+        if labels:
+            ax.set_title(labels[a])
+
+
 def transmissibility(f, responses, *, channels, labels=None, fig=None,
                      ylim=(1e-4, 1e2)):
     """Transmissibility (absolute payload motion / ground motion) panels.
@@ -608,27 +632,16 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
 
     f = as_frequencies(f, "f", unit="Hz")
     channels = _as_channels(channels)
-    data = {}
-    for name, H in _as_dict(responses, "responses").items():
-        H = _as_response(H, f"responses[{name!r}]")
-        _check_n(f, H, f"responses[{name!r}]")
-        for i, j in channels:
-            _check_channel(i, j, H, f"responses[{name!r}]")
-        data[name] = H
+    data = _channel_responses(f, responses, channels)
     labels = as_names(labels, len(channels), "labels")
     ylim = _as_lim(ylim, "ylim")
     fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(3.3 * len(channels), 3.4))
     axes = fig.subplots(1, len(channels), sharey=True, squeeze=False)[0]
-    for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
-        for k, (name, H) in enumerate(data.items()):
-            ax.loglog(f, np.abs(H[:, i, j]), color=f"C{k}", label=name)
-        ax.set_xlabel(LABELS["freq"])
-        ax.set_xlim(f[0], f[-1])
+    _draw_channels(axes, f, data, channels, labels)
+    for ax in axes:
         ax.set_ylim(*ylim)
-        if labels:
-            ax.set_title(labels[a])
     axes[0].set_ylabel(LABELS["transmissibility"])
     axes[0].legend(loc="lower left")
     fig.tight_layout()
@@ -923,28 +936,17 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
         raise TypeError("ylabels must be a list of str (one y label per "
                         "channel), got None")
     labels = as_names(labels, len(channels), "labels")
-    data = {}
-    for name, H in _as_dict(responses, "responses").items():
-        H = _as_response(H, f"responses[{name!r}]")
-        _check_n(f, H, f"responses[{name!r}]")
-        for i, j in channels:
-            _check_channel(i, j, H, f"responses[{name!r}]")
-        data[name] = H
+    data = _channel_responses(f, responses, channels)
     ylim = _as_lim(ylim, "ylim")
     fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(3.5 * len(channels), 3.4))
     axes = fig.subplots(1, len(channels), squeeze=False)[0]
-    for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
-        for k, (name, H) in enumerate(data.items()):
-            ax.loglog(f, np.abs(H[:, i, j]), color=f"C{k}", label=name)
-        ax.set_xlabel(LABELS["freq"])
-        ax.set_ylabel(ylabels[a])
-        ax.set_xlim(f[0], f[-1])
+    _draw_channels(axes, f, data, channels, labels)
+    for ax, yl in zip(axes, ylabels):
+        ax.set_ylabel(yl)
         if ylim:
             ax.set_ylim(*ylim)
-        if labels:
-            ax.set_title(labels[a])
     axes[0].legend(loc="best")
     fig.tight_layout()
     return fig

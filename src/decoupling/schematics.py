@@ -386,6 +386,18 @@ def _check_labels(labels, name):
     return labels
 
 
+def _chain_group(group, group_label, n):
+    """The ``groups`` argument of :func:`block_diagram` framing blocks
+    ``b<i>`` of a chain of ``n`` (``group``: indices, True for all, None)."""
+    if group is None:
+        return ()
+    idx = list(range(n)) if group is True else list(group)
+    for i in idx:
+        if not isinstance(i, numbers.Integral) or not 0 <= i < n:
+            raise ValueError(f"group indices must be in [0, {n}), got {i!r}")
+    return [{"members": [f"b{i}" for i in idx], "label": group_label or ""}]
+
+
 def chain_diagram(labels, signals, *, group=None, group_label=None, ax=None,
                   spacing=2.0, size=_BLOCK_SIZE, title=None):
     """A chain of blocks in series, optionally framed as one new plant.
@@ -439,15 +451,8 @@ def chain_diagram(labels, signals, *, group=None, group_label=None, ax=None,
     names = ["in"] + [f"b{i}" for i in range(n)] + ["out"]
     wires = [{"src": a, "dst": b, "label": s}
              for a, b, s in zip(names[:-1], names[1:], signals)]
-    groups = ()
-    if group is not None:
-        idx = list(range(n)) if group is True else list(group)
-        for i in idx:
-            if not isinstance(i, numbers.Integral) or not 0 <= i < n:
-                raise ValueError(f"group indices must be in [0, {n}), got {i!r}")
-        groups = [{"members": [f"b{i}" for i in idx],
-                   "label": group_label or ""}]
-    return block_diagram(blocks, wires, groups=groups, ax=ax, title=title)
+    return block_diagram(blocks, wires, groups=_chain_group(group, group_label, n),
+                         ax=ax, title=title)
 
 
 def feedback_diagram(labels, signals, *, controller=0, reference=None,
@@ -527,8 +532,7 @@ def feedback_diagram(labels, signals, *, controller=0, reference=None,
         wires.append({"src": "ref", "dst": "sum", "label": reference,
                       "sign": "+"})
     wires.append({"src": "sum", "dst": "b0",
-                  "label": signals[-1] if not reference else r"$\epsilon$"})
-    wires[-1]["label"] = "" if not reference else r"$\epsilon$"
+                  "label": r"$\epsilon$" if reference else ""})
     for i in range(n - 1):
         wires.append({"src": f"b{i}", "dst": f"b{i + 1}", "label": signals[i]})
     wires.append({"src": f"b{n - 1}", "dst": "branch", "label": signals[-1],
@@ -545,14 +549,8 @@ def feedback_diagram(labels, signals, *, controller=0, reference=None,
                        "kind": "node"})
         wires.append({"src": "dist", "dst": f"b{gi}", "label": disturbance,
                       "label_side": "right"})
-    groups = ()
-    if group is not None:
-        idx = list(range(n)) if group is True else list(group)
-        for i in idx:
-            if not isinstance(i, numbers.Integral) or not 0 <= i < n:
-                raise ValueError(f"group indices must be in [0, {n}), got {i!r}")
-        groups = [{"members": [f"b{i}" for i in idx], "label": group_label or ""}]
-    return block_diagram(blocks, wires, groups=groups, ax=ax, title=title)
+    return block_diagram(blocks, wires, groups=_chain_group(group, group_label, n),
+                         ax=ax, title=title)
 
 
 def plant_block(inputs, outputs, *, label="$G$", ax=None, width=1.4,

@@ -12,6 +12,7 @@ from numpy.testing import assert_allclose
 
 from decoupling import analytic as an
 from decoupling import freqresp, plants
+from decoupling_book import analytic_report as ar
 
 S = an.symbols()
 P0 = plants.GRAVIMETER_PARAMETERS
@@ -81,7 +82,7 @@ def test_jacobian_is_report_eq_2_5_and_2_6():
     # report (2.5), (2.6): counter-clockwise Rz
     assert an.jacobian("M") == sp.Matrix([[1, 0, S.ha], [0, 1, -S.la], [0, 1, S.la]])
     assert an.jacobian("K") == sp.Matrix([[1, 0, 0], [0, 1, -S.la], [0, 1, S.la]])
-    rep = an.report_formulas()
+    rep = ar.report_formulas()
     assert rep["Jm"] == an.jacobian("M") and rep["Jk"] == an.jacobian("K")
 
 
@@ -187,7 +188,7 @@ def test_ha_zero_decouples_every_frame_response():
 def test_length_degree_finds_the_report_slip():
     deg = an.length_degree(an.stiffness_matrix("M"))
     assert deg[0, 0] == 0 and deg[0, 2] == 1 and deg[2, 2] == 2
-    rep = an.length_degree(an.report_formulas()["Km"])
+    rep = an.length_degree(ar.report_formulas()["Km"])
     assert rep[2, 2] == 1            # k1 ha + (k2+k3) la: a force, not N m/rad
     # eq. (2.7): k (-ha^2 + ha + 2 la) mixes m^2 and m
     assert an.length_degree(S.k * (-S.ha ** 2 + S.ha + 2 * S.la)) is None
@@ -195,7 +196,7 @@ def test_length_degree_finds_the_report_slip():
 
 
 def test_report_eq_2_7_is_its_slipped_Kk():
-    rep = an.report_pipeline(**an.report_formulas(equal_struts=True))
+    rep = ar.report_pipeline(**ar.report_formulas(equal_struts=True))
     assert sp.simplify(rep["Kk"][2, 2] - S.k * (-S.ha ** 2 + S.ha + 2 * S.la)) == 0
     assert an.stiffness_matrix("K")[2, 2] == 2 * S.k * S.la ** 2
 
@@ -203,22 +204,22 @@ def test_report_eq_2_7_is_its_slipped_Kk():
 # ----------------------------------------------------------------------
 # the report's tables
 # ----------------------------------------------------------------------
-@pytest.mark.parametrize("number", sorted(an.REPORT_TABLES))
+@pytest.mark.parametrize("number", sorted(ar.REPORT_TABLES))
 def test_report_formula_reproduces_printed_table_with_h_1_7(number):
-    t = an.report_table(number)
+    t = ar.report_table(number)
     assert_allclose(t["reproduced"], t["printed"], atol=0.05)
 
 
 @pytest.mark.parametrize("number", ["2.1", "2.5"])
 def test_printed_h_3_4_does_not_give_the_tables(number):
     # section 2.5 prints h = 2*1.7, ha = h/2; the tables need h = 1.7
-    t = an.report_table(number, h=3.4, ha=1.7)
+    t = ar.report_table(number, h=3.4, ha=1.7)
     assert np.abs(t["reproduced"] - t["printed"]).max() > 100
 
 
 @pytest.mark.parametrize("number", ["2.1", "2.3", "2.5"])
 def test_mass_tables_are_right(number):
-    t = an.report_table(number)
+    t = ar.report_table(number)
     assert_allclose(t["derived"], t["printed"], atol=0.05)
 
 
@@ -226,32 +227,32 @@ def test_table_2_1_independent():
     m, I, la, ha = P0["m"], P0["I"], P0["la"], P0["ha"]
     Jm = plants.gravimeter_model().J_actuators
     Ji = np.linalg.inv(Jm)
-    assert_allclose(an.report_table("2.1")["derived"], Ji.T @ np.diag([m, m, I]) @ Ji)
+    assert_allclose(ar.report_table("2.1")["derived"], Ji.T @ np.diag([m, m, I]) @ Ji)
 
 
 def test_stiffness_tables_corrected():
     k, la, ha = P0["k"], P0["la"], P0["ha"]
     # 2.2: in strut space the stiffness is diag(k1, k2, k3)
-    assert_allclose(an.report_table("2.2")["derived"], k * np.eye(3))
+    assert_allclose(ar.report_table("2.2")["derived"], k * np.eye(3))
     # 2.4: K_M(3,3) = k ha^2 + 2 k la^2 = 18337.5, not 27750
-    t = an.report_table("2.4")
+    t = ar.report_table("2.4")
     assert t["printed"][2, 2] == 27750.0
     assert_allclose(t["derived"], [[k, 0, k * ha], [0, 2 * k, 0],
                                    [k * ha, 0, k * ha ** 2 + 2 * k * la ** 2]])
     assert t["derived"][2, 2] == pytest.approx(18337.5)
     # 2.6: K_K = diag(k, 2k, 2 k la^2) = diag(15000, 30000, 7500)
-    assert_allclose(an.report_table("2.6")["derived"], np.diag([k, 2 * k, 7500.0]))
+    assert_allclose(ar.report_table("2.6")["derived"], np.diag([k, 2 * k, 7500.0]))
     for n in ("2.2", "2.4", "2.6"):
-        t = an.report_table(n)
+        t = ar.report_table(n)
         assert np.abs(t["derived"] - t["printed"]).max() > 1000
 
 
 def test_table_markdown_states_agreement():
-    assert an.table_agreement("2.5").count("agrees") == 2
-    assert "NOT" not in an.table_agreement("2.5")
-    txt = an.table_agreement("2.6")
+    assert ar.table_agreement("2.5").count("agrees") == 2
+    assert "NOT" not in ar.table_agreement("2.5")
+    txt = ar.table_agreement("2.6")
     assert "agrees" in txt and "does NOT agree" in txt
-    md = an.table_markdown("2.6")
+    md = ar.table_markdown("2.6")
     assert "16912.5" in md and "7500" in md and md.count("\n") == 8
 
 
@@ -280,23 +281,23 @@ def test_bad_inputs():
     with pytest.raises(ValueError, match="omega"):
         an.frequency_response([-1.0])
     with pytest.raises(ValueError, match="number"):
-        an.report_table("2.7")
+        ar.report_table("2.7")
     with pytest.raises(ValueError, match="Jm"):
-        an.report_pipeline(sp.eye(3), sp.eye(3), sp.eye(3), sp.zeros(3, 3), sp.eye(3))
+        ar.report_pipeline(sp.eye(3), sp.eye(3), sp.eye(3), sp.zeros(3, 3), sp.eye(3))
     with pytest.raises(TypeError, match="expr"):
         an.length_degree(1.0)
 
 
 def test_display_helpers():
-    md = an.equation_markdown("K", an.stiffness_matrix("K"), "eq-x")
+    md = ar.equation_markdown("K", an.stiffness_matrix("K"), "eq-x")
     assert md.startswith("$$\n") and md.rstrip().endswith("$$ (eq-x)")
     assert r"2 k l_{a}^{2}" in md
     sols = an.diagonal_conditions()["both"]
     txt = an.solutions_latex(sols)
     assert "h_{a} = 0" in txt and "p_{x} = 0" in txt
     assert an.solutions_latex([]) == r"\varnothing"
-    assert r"\iff" in an.equation_markdown("A", "B", relation=r"\iff")
+    assert r"\iff" in ar.equation_markdown("A", "B", relation=r"\iff")
     with pytest.raises(TypeError, match="solutions"):
         an.solutions_latex("x = 0")
     with pytest.raises(TypeError, match="lhs"):
-        an.equation_markdown(S.k, S.k)
+        ar.equation_markdown(S.k, S.k)

@@ -12,7 +12,8 @@ import pytest  # noqa: E402
 from numpy.testing import assert_allclose  # noqa: E402
 
 from decoupling import (decouple, design, freqresp, kinematics, metrics,  # noqa: E402
-                        plants, report, reported, schematics)
+                        plants, schematics)
+from decoupling_book import report, reported  # noqa: E402
 
 WC = 2 * np.pi * 10.0      # decoupling / crossover frequency [rad/s]
 W0 = 2 * np.pi * 0.1       # controller pole [rad/s]

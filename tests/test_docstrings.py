@@ -1,6 +1,7 @@
 """Every public function and class documents its arguments and its errors.
 
-The public API is what ``decoupling.__all__`` reaches: the top-level
+The public API is what ``decoupling.__all__`` (the library) and
+``decoupling_book.__all__`` (the book's own code) reach: the top-level
 functions, and the functions and classes of each module's ``__all__``
 (``functools.lru_cache`` wrappers count as functions). Each must have a
 numpydoc docstring with
@@ -25,13 +26,16 @@ import re
 import pytest
 
 import decoupling
+import decoupling_book
 
 
 def public_api():
     """``[(dotted name, object)]`` of every public function and class."""
     out = []
-    for modname in decoupling.__all__:
-        mod = getattr(decoupling, modname)
+    mods = [(n, getattr(decoupling, n)) for n in decoupling.__all__]
+    mods += [(n, importlib.import_module(f"decoupling_book.{n}"))
+             for n in decoupling_book.__all__]
+    for modname, mod in mods:
         if inspect.ismodule(mod):
             objs = [(f"{modname}.{n}", getattr(mod, n))
                     for n in getattr(mod, "__all__", [])]

@@ -9,7 +9,7 @@ import pytest  # noqa: E402
 from hypothesis import given, settings, strategies as st  # noqa: E402
 from numpy.testing import assert_allclose  # noqa: E402
 
-from decoupling import kinematics as kin, plants, plots  # noqa: E402
+from decoupling import kinematics as kin, plants, plots, schematics  # noqa: E402
 
 # ---------------------------------------------------------------- report data
 EX34 = dict(b=[[-1, 0.5], [-2, -1], [0, -1]], s=[[1, 0], [0, 1], [0, 1]])
@@ -267,7 +267,7 @@ def test_results_do_not_depend_on_strut_order(seed, d):
 @pytest.mark.parametrize("d", [2, 3])
 def test_manipulator_plots_contract(d):
     b, s, k, o, Q = mirrored(1, d, 1)
-    fn = plots.manipulator_2d if d == 2 else plots.manipulator_3d
+    fn = schematics.manipulator_2d if d == 2 else schematics.manipulator_3d
     fig = fn(b, s, frames={"{M}": np.zeros(d), "{K}": (o, Q)})
     ax = fig.axes[0]
     assert ax.get_xlabel() == plots.LABELS["x"]

@@ -46,9 +46,9 @@ def no_show(monkeypatch):
 
 # name -> (call with data d, frequencies f and optional target, takes "ax" or "fig")
 CASES = {
-    "bode_matrix": (lambda d, f, **kw: plots.bode_matrix(d["HG"], f, **kw), "fig"),
-    "diag_offdiag": (lambda d, f, **kw: plots.diag_offdiag(d["Hx"], f, **kw), "ax"),
-    "diag_offdiag_bode": (lambda d, f, **kw: plots.diag_offdiag_bode(d["Hs"], f, **kw), "fig"),
+    "bode_matrix": (lambda d, f, **kw: plots.bode_matrix(f, d["HG"], **kw), "fig"),
+    "diag_offdiag": (lambda d, f, **kw: plots.diag_offdiag(f, d["Hx"], **kw), "ax"),
+    "diag_offdiag_bode": (lambda d, f, **kw: plots.diag_offdiag_bode(f, d["Hs"], **kw), "fig"),
     "gershgorin": (lambda d, f, **kw: plots.gershgorin(f, d["radii"], **kw), "ax"),
     "rga_elements": (lambda d, f, **kw: plots.rga_elements(f, d["rga"], **kw), "fig"),
     "rga_number": (lambda d, f, **kw: plots.rga_number(f, d["rgan"], **kw), "ax"),

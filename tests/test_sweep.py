@@ -8,6 +8,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from decoupling import decouple, freqresp, metrics, plants, plots, sweep  # noqa: E402
+from decoupling_book import placement  # noqa: E402
 
 WC = 2 * np.pi * 10
 W = 2 * np.pi * np.logspace(0, 2, 120)
@@ -140,14 +141,14 @@ def test_bad_input():
 def test_plots_contract():
     pm = sweep.placement_map(la=np.linspace(0.05, 0.7, 8), ha=np.linspace(-0.8, 0.8, 7),
                              f=np.logspace(0, 2, 50))
-    fig = plots.placement_map(pm)
+    fig = placement.placement_map(pm)
     assert isinstance(fig, plt.Figure)
     labelled = [ax for ax in fig.axes if ax.get_xlabel() or ax.get_ylabel()]
     assert any("[m]" in ax.get_xlabel() for ax in labelled)
     assert any("[m]" in ax.get_ylabel() for ax in labelled)
     plt.close(fig)
     d = sweep.geometry_detail(0.3, 0.2, f=np.logspace(0, 2, 50))
-    fig = plots.placement_detail(d, pmap=pm)
+    fig = placement.placement_detail(d, pmap=pm)
     assert len(fig.axes) == 4 and fig.axes[1].get_xlabel() == plots.LABELS["freq"]
     assert fig.axes[3].get_ylabel() == "max Gershgorin radius [-]"   # colour bar
     plt.close(fig)
@@ -155,7 +156,7 @@ def test_plots_contract():
 
 def test_explorer_widget():
     pytest.importorskip("ipywidgets")
-    w = sweep.explorer()
+    w = placement.explorer()
     names = {c.description for c in w.children[:3]}
     assert names == {"la [m]", "ha [m]", "c [N/(m/s)]"}
     plt.close("all")

@@ -32,7 +32,8 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from decoupling import (analytic, decouple, design, evalfr, freqresp,
-                        kinematics, metrics, plants, report, sweep)
+                        kinematics, metrics, plants, sweep)
+from decoupling_book import analytic_report, report
 
 FUZZ = settings(max_examples=120, derandomize=True, deadline=None,
                 suppress_health_check=[HealthCheck.too_slow,
@@ -696,7 +697,7 @@ def test_no_global_random_state_in_package_or_notebooks():
 def test_bad_input_catalogue_gets_clear_answers():
     """The catalogue behind the book's page of bad inputs: every case ends in
     ValueError/TypeError, or a RuntimeWarning for legal but poor input."""
-    from decoupling import badinput
+    from decoupling_book import badinput
 
     outcomes = badinput.run()
     assert len(outcomes) >= 50
@@ -715,7 +716,8 @@ def _silent_cases():
     import matplotlib
 
     matplotlib.use("Agg")
-    from decoupling import badinput, plots, reported, schematics, study
+    from decoupling import plots, schematics, study
+    from decoupling_book import badinput, placement, reported
 
     F = np.logspace(0, 2, 20)
     H = np.ones((20, 3, 3), complex)
@@ -724,10 +726,10 @@ def _silent_cases():
         ("plots.hz", lambda: plots.hz(-1.0), ["omega"]),
         ("plots.hz", lambda: plots.hz("10"), ["omega"]),
         ("plots.hz", lambda: plots.hz(1j), ["omega"]),
-        ("plots.bode_matrix", lambda: plots.bode_matrix(H, F, inputs=["a"]), ["inputs"]),
-        ("plots.diag_offdiag", lambda: plots.diag_offdiag(H, F, labels=["a"]), ["labels"]),
-        ("plots.diag_offdiag", lambda: plots.diag_offdiag(H, F, ax="ax"), ["ax"]),
-        ("plots.diag_offdiag", lambda: plots.diag_offdiag(H, F, ylim=(0, 1)), ["ylim"]),
+        ("plots.bode_matrix", lambda: plots.bode_matrix(F, H, inputs=["a"]), ["inputs"]),
+        ("plots.diag_offdiag", lambda: plots.diag_offdiag(F, H, labels=["a"]), ["labels"]),
+        ("plots.diag_offdiag", lambda: plots.diag_offdiag(F, H, ax="ax"), ["ax"]),
+        ("plots.diag_offdiag", lambda: plots.diag_offdiag(F, H, ylim=(0, 1)), ["ylim"]),
         ("plots.gershgorin", lambda: plots.gershgorin(F, [np.ones((20, 3))]), ["radii"]),
         ("plots.rga_elements", lambda: plots.rga_elements(F, {}), ["plants"]),
         ("plots.rga_elements", lambda: plots.rga_elements(F[:-2], {"a": H}), ["f"]),
@@ -736,19 +738,19 @@ def _silent_cases():
             F, {"a": H}, channels=[(0, 5)]), ["channel"]),
         ("plots.transmissibility", lambda: plots.transmissibility(
             F, {"a": H}, channels=[(0, 0)], labels=["a", "b"]), ["labels"]),
-        ("plots.placement_map", lambda: plots.placement_map({}), ["pmap"]),
-        ("plots.placement_detail", lambda: plots.placement_detail({"la": 0.5}), ["detail"]),
-        ("plots.manipulator_2d", lambda: plots.manipulator_2d(
+        ("placement.placement_map", lambda: placement.placement_map({}), ["pmap"]),
+        ("placement.placement_detail", lambda: placement.placement_detail({"la": 0.5}), ["detail"]),
+        ("schematics.manipulator_2d", lambda: schematics.manipulator_2d(
             [[0.0, 0.0]], [[1.0, 0.0]], length=-1.0), ["length"]),
         ("analytic.energies", lambda: (analytic.energies(True),
                                        analytic.energies(1.0)), ["equal_struts"]),
         ("analytic.characteristic_polynomial", lambda: (
             analytic.characteristic_polynomial(True),
             analytic.characteristic_polynomial(1.0)), ["equal_struts"]),
-        ("analytic.report_table", lambda: analytic.report_table(2.1), ["number"]),
-        ("analytic.report_pipeline", lambda: analytic.report_pipeline(
+        ("analytic_report.report_table", lambda: analytic_report.report_table(2.1), ["number"]),
+        ("analytic_report.report_pipeline", lambda: analytic_report.report_pipeline(
             np.full((3, 3), np.nan), *[np.eye(3)] * 4), ["Mm"]),
-        ("analytic.equation_markdown", lambda: analytic.equation_markdown(
+        ("analytic_report.equation_markdown", lambda: analytic_report.equation_markdown(
             "x", None), ["rhs"]),
         ("report.compare", lambda: report.compare(np.eye(2), np.eye(2), decimals=2,
                                                   sig=2), ["decimals", "sig"]),
@@ -762,7 +764,7 @@ def _silent_cases():
         ("study.findings", lambda: study.findings("s"), ["study"]),
         ("sweep.geometry_detail", lambda: sweep.geometry_detail(0.5, 0.85, fc="10"),
          ["fc"]),
-        ("sweep.explorer", lambda: sweep.explorer(pmap=3), ["pmap"]),
+        ("placement.explorer", lambda: placement.explorer(pmap=3), ["pmap"]),
         ("badinput.run", lambda: badinput.run([badinput.Case("f", "x", 5)]), ["cases"]),
         ("badinput.table", lambda: badinput.table([1]), ["outcomes"]),
         ("RigidBodyModel.statespace", lambda: M_GRAV.statespace("yes"),

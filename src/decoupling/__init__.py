@@ -7,21 +7,36 @@ kinematics  strut Jacobians, stiffness matrices, frames of diagonal stiffness
 decouple    Jacobian and SVD decoupling, real approximation
 metrics     Gershgorin radii, RGA, RGA-number (vectorised over frequency)
 design      diagonal controllers and closed loops
-analytic    sympy derivations of the gravimeter (report section 2)
-plots       figures of the book
-schematics  model drawings and control block diagrams, drawn from code
-badinput    catalogue of bad inputs and the errors they get
-report      the report's printed numbers beside the recomputed ones
-reported    the numbers the report prints, typed once
 study       the whole Jacobian-vs-SVD comparison of a plant in one call
 sweep       decoupling quality of the gravimeter over actuator positions
+analytic    sympy derivations of the gravimeter (report section 2); imported
+            on first use, so that ``import decoupling`` does not load sympy
+plots       frequency-domain figures (matplotlib, imported when a plot is drawn)
+schematics  model drawings, manipulator geometry and block diagrams
 freqresp    fast frequency responses ``(N, p, m)``
+
+``import decoupling`` loads numpy only: python-control, scipy.signal, sympy
+and matplotlib are imported by the functions that need them.
 """
-from . import (analytic, badinput, decouple, design, kinematics, metrics,
-               plants, plots, report, reported, schematics, study, sweep)
+from . import (decouple, design, kinematics, metrics, plants, plots, schematics,
+               study, sweep)
 from ._freqresp import evalfr, freqresp
 
-__all__ = ["plants", "kinematics", "decouple", "metrics", "design", "analytic",
-           "plots", "schematics", "badinput", "report", "reported", "study",
-           "sweep", "freqresp", "evalfr"]
+__all__ = ["plants", "kinematics", "decouple", "metrics", "design", "study",
+           "sweep", "analytic", "plots", "schematics", "freqresp", "evalfr"]
 __version__ = "0.1.0"
+
+_LAZY = ("analytic",)
+
+
+def __getattr__(name):
+    """Import the sympy-based :mod:`decoupling.analytic` on first use."""
+    if name in _LAZY:
+        import importlib
+
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

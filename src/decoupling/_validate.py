@@ -15,6 +15,7 @@ __all__ = [
     "as_array",
     "as_square",
     "as_frequencies",
+    "as_scalar",
     "as_positive",
     "as_nonnegative",
     "as_real",
@@ -148,61 +149,97 @@ def as_frequencies(omega, name: str = "omega", *, allow_zero=True,
     return arr
 
 
-def as_positive(x, name: str) -> float:
-    """Return a strictly positive finite scalar.
+_BOUNDS = {None: (None, "a finite number"),
+           "positive": (lambda v: v > 0, "a positive finite number"),
+           "nonnegative": (lambda v: v >= 0, "a non-negative finite number")}
+
+
+def as_scalar(x, name: str, *, bound=None, unit: str = "") -> float:
+    """Return a finite real scalar as a python ``float``: THE scalar check.
+
+    Every scalar argument of the package goes through here, so that the
+    same values are accepted everywhere: a python ``int`` or ``float``, a
+    numpy integer or floating scalar, or a 0-d real numeric array
+    (``np.array(15e3)``). A ``bool``, a string, ``None``, a complex number
+    and an array of any other shape are not numbers here.
+
+    Parameters
+    ----------
+    x : object
+        The value to check.
+    name : str
+        Name of the argument, used in the error messages.
+    bound : {None, "positive", "nonnegative"}
+        ``None``: any finite value; ``"positive"``: ``> 0``;
+        ``"nonnegative"``: ``>= 0``.
+    unit : str
+        Unit for the messages, e.g. ``"N/m"``.
+
+    Returns
+    -------
+    float
 
     Raises
     ------
     TypeError
-        If ``x`` is not a real number.
+        If ``x`` is not a real number as defined above.
     ValueError
-        If ``x`` is not finite or not > 0.
+        If ``x`` is NaN or infinite, or out of ``bound``.
+
+    Examples
+    --------
+    >>> as_scalar(np.array(20.0), "c", bound="nonnegative")
+    20.0
     """
-    if isinstance(x, bool) or not isinstance(x, (numbers.Real, np.floating,
-                                                  np.integer)):
-        if isinstance(x, np.ndarray) and x.ndim == 0 and np.isrealobj(x):
-            x = x.item()
-        else:
-            raise TypeError(f"{name} must be a real number, got {_describe(x)}")
+    if bound not in _BOUNDS:
+        raise ValueError(f"bound must be one of {list(_BOUNDS)}, got {bound!r}")
+    unit_txt = f" [{unit}]" if unit else ""
+    if isinstance(x, np.ndarray) and x.ndim == 0:
+        x = x[()]
+    if isinstance(x, (bool, np.bool_)) or not isinstance(
+            x, (numbers.Real, np.floating, np.integer)):
+        raise TypeError(f"{name} must be a real number{unit_txt}, got "
+                        f"{_describe(x)}")
     x = float(x)
-    if not np.isfinite(x) or x <= 0:
-        raise ValueError(f"{name} must be a positive finite number, got {x!r}")
+    test, what = _BOUNDS[bound]
+    if not np.isfinite(x) or (test is not None and not test(x)):
+        raise ValueError(f"{name} must be {what}{unit_txt}, got {x!r}")
     return x
 
 
-def as_nonnegative(x, name: str) -> float:
-    """Return a non-negative finite scalar (see :func:`as_positive`)."""
-    if isinstance(x, bool) or not isinstance(x, (numbers.Real, np.floating,
-                                                  np.integer)):
-        raise TypeError(f"{name} must be a real number, got {_describe(x)}")
-    x = float(x)
-    if not np.isfinite(x) or x < 0:
-        raise ValueError(f"{name} must be a non-negative finite number, got {x!r}")
-    return x
-
-
-def as_real(x, name: str) -> float:
-    """Return a finite real scalar of any sign (see :func:`as_positive`).
+def as_positive(x, name: str, *, unit: str = "") -> float:
+    """A strictly positive finite scalar: :func:`as_scalar` with
+    ``bound="positive"``.
 
     Raises
     ------
-    TypeError
-        If ``x`` is not a real number (a bool, a string, a complex number
-        or an array of more than one value is not).
-    ValueError
-        If ``x`` is not finite.
+    TypeError, ValueError
+        As :func:`as_scalar`.
     """
-    if isinstance(x, bool) or not isinstance(x, (numbers.Real, np.floating,
-                                                  np.integer)):
-        if isinstance(x, np.ndarray) and x.ndim == 0 and np.isrealobj(x) \
-                and np.issubdtype(x.dtype, np.number):
-            x = x.item()
-        else:
-            raise TypeError(f"{name} must be a real number, got {_describe(x)}")
-    x = float(x)
-    if not np.isfinite(x):
-        raise ValueError(f"{name} must be a finite number, got {x!r}")
-    return x
+    return as_scalar(x, name, bound="positive", unit=unit)
+
+
+def as_nonnegative(x, name: str, *, unit: str = "") -> float:
+    """A non-negative finite scalar: :func:`as_scalar` with
+    ``bound="nonnegative"``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`as_scalar`.
+    """
+    return as_scalar(x, name, bound="nonnegative", unit=unit)
+
+
+def as_real(x, name: str, *, unit: str = "") -> float:
+    """A finite real scalar of any sign: :func:`as_scalar` without bound.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`as_scalar`.
+    """
+    return as_scalar(x, name, unit=unit)
 
 
 def as_bool(x, name: str) -> bool:
@@ -254,6 +291,8 @@ def as_int(x, name: str, *, minimum=None) -> int:
     ValueError
         If ``x < minimum``.
     """
+    if isinstance(x, np.ndarray) and x.ndim == 0:
+        x = x[()]
     if isinstance(x, (bool, np.bool_)) or not isinstance(x, (numbers.Integral,
                                                               np.integer)):
         raise TypeError(f"{name} must be an integer, got {_describe(x)}")

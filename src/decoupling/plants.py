@@ -35,7 +35,7 @@ import numpy as np
 
 from . import kinematics
 from ._validate import (as_array, as_bool, as_frequencies, as_nonnegative,
-                        as_positive)
+                        as_positive, as_real)
 
 __all__ = [
     "RigidBodyModel",
@@ -379,12 +379,7 @@ def gravimeter_parameters(**overrides) -> dict:
         p[key] = as_positive(p[key], key)
     p["c"] = as_nonnegative(p["c"], "c")
     for key in ("la", "ha", "g"):
-        val = p[key]
-        if isinstance(val, bool) or not np.isscalar(val) or not np.isreal(val):
-            raise TypeError(f"{key} must be a real number, got {type(val).__name__}")
-        if not np.isfinite(val):
-            raise ValueError(f"{key} must be finite, got {val!r}")
-        p[key] = float(val)
+        p[key] = as_real(p[key], key)
     if p["g"] != 0.0:
         raise ValueError("g must be 0: gravity (and the preload it needs) is "
                          "not modelled, as in the report")
@@ -555,13 +550,7 @@ def stewart_model(**overrides) -> RigidBodyModel:
                               ndim=1))
     r = as_positive(p["spring_radius"], "spring_radius")
     for key in ("spring_top_z", "spring_bottom_z"):
-        val = p[key]
-        if isinstance(val, bool) or not np.isscalar(val) or not np.isreal(val) \
-                or isinstance(val, str):
-            raise TypeError(f"{key} must be a real number [m], got "
-                            f"{type(val).__name__}")
-        if not np.isfinite(val):
-            raise ValueError(f"{key} must be finite [m], got {val!r}")
+        p[key] = as_real(p[key], key, unit="m")
     top = np.column_stack([r * np.cos(ang), r * np.sin(ang),
                            np.full(ang.size, float(p["spring_top_z"]))])
     pts = np.repeat(top, 3, axis=0)

@@ -1,22 +1,32 @@
-"""Figures of the book: compute first, then draw.
+"""Frequency-domain figures: compute first, then draw.
 
-Every function takes data (frequency responses ``(N, p, m)``, frequencies)
-or systems, accepts ``ax=None`` (or ``fig=None`` for multi-axes figures),
-never calls ``plt.show()`` and returns the :class:`matplotlib.figure.Figure`.
+Every function takes the frequencies [Hz] first, then the data (frequency
+responses ``(N, p, m)``, or systems evaluated at ``2 pi f``, or dicts of
+named curves): ``plots.diag_offdiag(f, H)``, ``plots.gershgorin(f, radii)``.
+Each accepts ``ax=None`` (or ``fig=None`` for multi-axes figures), never
+calls ``plt.show()`` and returns the :class:`matplotlib.figure.Figure`.
 Axis labels carry units, from :data:`LABELS`.
+
+An element that is zero, i.e. whose largest magnitude is below
+:data:`ZERO_RELATIVE` times the largest magnitude of the figure (rounding
+noise of an exact zero), is not drawn: its axis stays empty, as the
+report's figures leave it. The geometry drawings (manipulators, the Stewart
+platform) are in :mod:`decoupling.schematics`.
 """
 from __future__ import annotations
 
-from collections.abc import Mapping
-
 import numpy as np
 
+from ._figures import as_dict as _as_dict
+from ._figures import check_fig as _check_fig
+from ._figures import fig_ax as _fig_ax
 from ._freqresp import freqresp
 from ._validate import (as_array, as_bool, as_frequencies, as_int, as_names,
-                        as_positive, as_real)
+                        as_positive)
 
 __all__ = [
     "LABELS",
+    "ZERO_RELATIVE",
     "hz",
     "bode_matrix",
     "diag_offdiag",
@@ -26,14 +36,13 @@ __all__ = [
     "loop_gains",
     "transmissibility",
     "style",
-    "manipulator_2d",
-    "manipulator_3d",
     "response_panels",
     "diag_offdiag_bode",
-    "stewart_geometry",
-    "placement_map",
-    "placement_detail",
 ]
+
+#: Curves whose largest magnitude is below this fraction of the figure's
+#: largest are zero up to rounding, and are not drawn.
+ZERO_RELATIVE = 1e-12
 
 #: Axis labels with units.
 LABELS = {
@@ -98,38 +107,10 @@ def hz(omega):
     return w / (2 * np.pi)
 
 
-def _fig_ax(ax, figsize=None):
-    import matplotlib.pyplot as plt
-    from matplotlib.axes import Axes
-
-    if ax is None:
-        fig, ax = plt.subplots(figsize=figsize)
-    elif not isinstance(ax, Axes):
-        raise TypeError(f"ax must be a matplotlib Axes or None, got "
-                        f"{type(ax).__name__}")
-    else:
-        fig = ax.figure
-    return fig, ax
-
-
-def _check_fig(fig):
-    """``fig`` must be None or a matplotlib Figure (or SubFigure)."""
-    from matplotlib.figure import FigureBase
-
-    if fig is not None and not isinstance(fig, FigureBase):
-        raise TypeError(f"fig must be a matplotlib Figure or None, got "
-                        f"{type(fig).__name__}")
-    return fig
-
-
-def _as_dict(d, name, *, empty=True):
-    """``d`` must be a mapping (of curve names to data)."""
-    if not isinstance(d, Mapping):
-        raise TypeError(f"{name} must be a dict of name -> data, got "
-                        f"{type(d).__name__}")
-    if not empty and not d:
-        raise ValueError(f"{name} must not be empty")
-    return d
+def _is_zero(mag, largest) -> bool:
+    """True if the magnitudes ``mag`` are zero up to rounding against the
+    figure's ``largest`` magnitude (:data:`ZERO_RELATIVE`)."""
+    return bool(np.max(mag) <= ZERO_RELATIVE * largest)
 
 
 def _as_lim(lim, name):
@@ -191,16 +172,16 @@ def _square_response(H, name):
     return H
 
 
-def bode_matrix(G, f, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
+def bode_matrix(f, G, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
                 inputs=None, outputs=None):
     """Magnitude (and phase) of every element of a MIMO plant, one axis each.
 
     Parameters
     ----------
-    G : control.StateSpace or ndarray, shape (N, p, m)
-        System or its frequency response.
     f : array_like, shape (N,)
         Frequencies [Hz].
+    G : control.StateSpace or ndarray, shape (N, p, m)
+        System or its frequency response.
     phase : bool
         Add a phase row [deg] under each magnitude row.
     fig : matplotlib.figure.Figure, optional
@@ -249,12 +230,19 @@ def bode_matrix(G, f, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
         fig = plt.figure(figsize=(2.2 * m + 1, 1.6 * rows + 0.8))
     axes = fig.subplots(rows, m, sharex=True, squeeze=False)
     mag = np.abs(H)
-    lo, hi = mag[mag > 0].min() if np.any(mag > 0) else 1e-12, mag.max()
+    hi = mag.max()
+    shown = mag[mag > ZERO_RELATIVE * hi]
+    lo = shown.min() if shown.size else 1e-12
     for i in range(p):
         for j in range(m):
             r = 2 * i if phase else i
             ax = axes[r, j]
-            ax.loglog(f, mag[:, i, j], color="C0" if i == j else "C1")
+            zero = _is_zero(mag[:, i, j], hi)
+            if not zero:
+                ax.loglog(f, mag[:, i, j], color="C0" if i == j else "C1")
+            else:
+                ax.set_xscale("log")
+                ax.set_yscale("log")
             ax.set_ylim(lo / 2, hi * 2)
             if r == 0:
                 ax.set_title(f"from {inputs[j]}", fontsize=8)
@@ -263,7 +251,10 @@ def bode_matrix(G, f, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
                               fontsize=7)
             if phase:
                 axp = axes[r + 1, j]
-                axp.semilogx(f, np.degrees(np.angle(H[:, i, j])), color="C2")
+                if not zero:
+                    axp.semilogx(f, np.degrees(np.angle(H[:, i, j])), color="C2")
+                else:
+                    axp.set_xscale("log")
                 axp.set_ylim(-200, 200)
                 axp.set_yticks([-180, 0, 180])
                 if j == 0:
@@ -274,16 +265,16 @@ def bode_matrix(G, f, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
     return fig
 
 
-def diag_offdiag(H, f, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
+def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
                  title=None, diag_colors=None, ylim=None, legend=True):
     """Diagonal elements (coloured) against all off-diagonal ones (grey).
 
     Parameters
     ----------
-    H : ndarray, complex, shape (N, n, n) or control.StateSpace
-        Frequency response (or the system, evaluated at ``2 pi f``).
     f : array_like, shape (N,)
         Frequencies [Hz].
+    H : ndarray, complex, shape (N, n, n) or control.StateSpace
+        Frequency response (or the system, evaluated at ``2 pi f``).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on (default: a new figure).
     labels : list of str, optional
@@ -337,9 +328,10 @@ def diag_offdiag(H, f, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
     legend = as_bool(legend, "legend")
     fig, ax = _fig_ax(ax)
     first = True
+    largest = float(np.abs(H).max())
     for i in range(p):
         for j in range(m):
-            if i != j:
+            if i != j and not _is_zero(np.abs(H[:, i, j]), largest):
                 ax.loglog(f, np.abs(H[:, i, j]), color=(0.5, 0.5, 0.5),
                           alpha=0.35, lw=0.9,
                           label="off-diagonal terms" if first else None)
@@ -648,242 +640,6 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
     return fig
 
 
-# ----------------------------------------------------------------------
-# Manipulators: joints, struts and frames (chapters 3 to 5)
-# ----------------------------------------------------------------------
-def _as_view(view):
-    """``(elevation, azimuth)`` [deg], two finite real numbers."""
-    if isinstance(view, (str, bytes)) or not hasattr(view, "__len__") \
-            or len(view) != 2:
-        raise TypeError(f"view must be a pair (elevation, azimuth) in deg, "
-                        f"got {view!r}")
-    return as_real(view[0], "view"), as_real(view[1], "view")
-
-
-def _frames_arg(frames, d):
-    """Normalise ``frames`` to a list of (label, origin (d,), axes (d, d))."""
-    out = []
-    for label, val in _as_dict(frames or {}, "frames").items():
-        if isinstance(val, tuple) and len(val) == 2:
-            o, R = val
-            R = as_array(R, f"frames[{label!r}] rotation", shape=(d, d))
-        else:
-            o, R = val, np.eye(d)
-        o = as_array(o, f"frames[{label!r}]", shape=(d,))
-        out.append((label, o, R))
-    return out
-
-
-def _struts_arg(b, s, a, d_allowed):
-    b = as_array(b, "b", ndim=2)
-    if b.shape[1] not in d_allowed:
-        raise ValueError(f"b must have shape (n, {' or '.join(map(str, d_allowed))}), "
-                         f"got {b.shape}")
-    if s is not None:
-        s = as_array(s, "s", shape=b.shape)
-        norms = np.linalg.norm(s, axis=1)
-        if np.any(norms == 0):
-            raise ValueError("s has a zero-length direction")
-        s = s / norms[:, None]
-    if a is not None:
-        a = as_array(a, "a", shape=b.shape)
-    return b, s, a
-
-
-def _extent(*arrays):
-    pts = np.vstack([np.atleast_2d(x) for x in arrays if x is not None])
-    span = float(np.max(np.ptp(pts, axis=0))) if len(pts) > 1 else 1.0
-    return pts, span if span > 0 else 1.0
-
-
-def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
-                   lines=False, labels=True, ax=None, title=None):
-    """Planar manipulator: joints, struts, lines of action and frames.
-
-    Parameters
-    ----------
-    b : array_like, shape (n, 2)
-        Body-side joint points [m].
-    s : array_like, shape (n, 2), optional
-        Strut directions [-], drawn as arrows of ``length`` from ``b``.
-    a : array_like, shape (n, 2), optional
-        Ground-side joint points [m]; the strut is drawn as a segment
-        ``a -> b`` (with or without ``s``).
-    frames : dict of str -> origin (2,) or (origin, rotation (2, 2)), optional
-        Frames to draw as axis pairs, e.g. ``{"{M}": [0, 0], "{K}": O_K}``;
-        the labels go next to the origins.
-    k : array_like, shape (n,), optional
-        Strut stiffnesses [N/m], written next to the joints.
-    length : float, optional
-        Arrow and frame-axis length [m] (default: a fifth of the drawing).
-    lines : bool
-        Also draw each strut's line of action (dashed), whose distances to
-        an origin give the lever arms ``b x s``.
-    labels : bool
-        Number the struts (1-based).
-    ax : matplotlib.axes.Axes, optional
-    title : str, optional
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Raises
-    ------
-    ValueError
-        On arrays of the wrong shape or non-finite values, a zero-length
-        direction in ``s``, or a ``length`` that is not positive.
-    TypeError
-        If an array is not real and numeric, ``frames`` is not a dict,
-        ``length`` is not a real number, ``lines`` or ``labels`` is not a
-        bool, or ``ax`` is not an Axes.
-    """
-    b, s, a = _struts_arg(b, s, a, (2,))
-    fr = _frames_arg(frames, 2)
-    n = b.shape[0]
-    if k is not None:
-        k = as_array(k, "k", shape=(n,))
-    lines = as_bool(lines, "lines")
-    labels = as_bool(labels, "labels")
-    pts, span = _extent(b, a, *[o for _, o, _ in fr])
-    L = 0.2 * span if length is None else as_positive(length, "length")
-    fig, ax = _fig_ax(ax, figsize=(5.5, 4.5))
-    for i in range(n):
-        c = f"C{i % 10}"
-        if a is not None:
-            ax.plot(*np.c_[a[i], b[i]], color=c, lw=2.5, alpha=0.6)
-            ax.plot(*a[i], "s", color=c, ms=5)
-        if s is not None:
-            ax.annotate("", xy=b[i] + L * s[i], xytext=b[i],
-                        arrowprops=dict(arrowstyle="-|>", color=c, lw=1.5))
-            if lines:
-                t = np.array([-3.0, 3.0]) * span
-                ax.plot(b[i, 0] + t * s[i, 0], b[i, 1] + t * s[i, 1], ls=":",
-                        color=c, lw=0.9)
-        ax.plot(*b[i], "o", color=c, ms=6, label=f"$b_{{{i + 1}}}$" if labels else None)
-        if labels or k is not None:
-            txt = (f"{i + 1}" if labels else "") + \
-                  (f" (k={k[i]:g})" if k is not None else "")
-            ax.annotate(txt, b[i], xytext=(5, -11), textcoords="offset points",
-                        fontsize=8, color=c)
-    for j, (label, o, R) in enumerate(fr):
-        c = "k" if j == 0 else ("C3" if j == 1 else f"C{(j + 4) % 10}")
-        for axis in range(2):
-            ax.annotate("", xy=o + 0.8 * L * R[:, axis], xytext=o,
-                        arrowprops=dict(arrowstyle="->", color=c, lw=1.4))
-        ax.plot(*o, "o", color=c, ms=4, mfc="white")
-        ax.annotate(label, o, xytext=(-14, -13), textcoords="offset points",
-                    color=c, fontsize=9)
-    lo, hi = pts.min(0) - 0.35 * span, pts.max(0) + 0.35 * span
-    ax.set_xlim(lo[0], hi[0])
-    ax.set_ylim(lo[1], hi[1])
-    ax.set_aspect("equal")
-    ax.set_xlabel(LABELS["x"])
-    ax.set_ylabel(LABELS["y"])
-    if title:
-        ax.set_title(title)
-    return fig
-
-
-def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
-                   length=None, labels=True, ax=None, title=None,
-                   view=(22, -60)):
-    """Spatial manipulator: joints, struts (segments or arrows) and frames.
-
-    Parameters
-    ----------
-    b : array_like, shape (n, 3)
-        Body-side joint points [m].
-    s : array_like, shape (n, 3), optional
-        Strut directions [-], drawn as arrows of ``length`` from ``b``.
-    a : array_like, shape (n, 3), optional
-        Ground-side joint points [m]; struts drawn as segments ``a -> b``
-        (e.g. the legs of a Stewart platform).
-    frames : dict of str -> origin (3,) or (origin, rotation (3, 3)), optional
-        Frames drawn as labelled x (red), y (green), z (blue) triads.
-    points : dict of str -> array_like (m, 3), optional
-        Other labelled points [m] (e.g. spring attachment points).
-    length : float, optional
-        Arrow and triad length [m] (default: a fifth of the drawing).
-    labels : bool
-        Number the struts (1-based).
-    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
-        A 3-D axes (``projection="3d"``).
-    title : str, optional
-    view : (float, float)
-        Elevation and azimuth [deg].
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Raises
-    ------
-    ValueError
-        On arrays of the wrong shape or non-finite values, a zero-length
-        direction in ``s``, a ``length`` that is not positive, a ``view``
-        that is not finite, or an ``ax`` that is not a 3-D axes.
-    TypeError
-        If an array is not real and numeric, ``frames`` or ``points`` is
-        not a dict, ``length`` is not a real number, ``labels`` is not a
-        bool, or ``view`` is not a pair of real numbers.
-    """
-    import matplotlib.pyplot as plt
-
-    b, s, a = _struts_arg(b, s, a, (3,))
-    fr = _frames_arg(frames, 3)
-    pts_extra = {lab: as_array(p, f"points[{lab!r}]", ndim=2, shape=(None, 3))
-                 for lab, p in _as_dict(points or {}, "points").items()}
-    n = b.shape[0]
-    labels = as_bool(labels, "labels")
-    view = _as_view(view)
-    if ax is None:
-        fig = plt.figure(figsize=(6, 5))
-        ax = fig.add_subplot(projection="3d")
-    else:
-        if getattr(ax, "name", "") != "3d":
-            raise ValueError("ax must be a 3-D axes (projection='3d')")
-        fig = ax.figure
-    pts, span = _extent(b, a, *[o for _, o, _ in fr], *pts_extra.values())
-    L = 0.2 * span if length is None else as_positive(length, "length")
-    for i in range(n):
-        c = f"C{i % 10}"
-        if a is not None:
-            ax.plot(*np.c_[a[i], b[i]], color=c, lw=2.2, alpha=0.75)
-            ax.scatter(*a[i], color=c, marker="s", s=14)
-        if s is not None:
-            ax.quiver(*b[i], *(L * s[i]), color=c, lw=1.4,
-                      arrow_length_ratio=0.25)
-        ax.scatter(*b[i], color=c, s=20, depthshade=False)
-        if labels:
-            ax.text(*(b[i] + 0.03 * span), f"{i + 1}", color=c, fontsize=7)
-    for j, (lab, p) in enumerate(pts_extra.items()):
-        ax.scatter(*p.T, marker="^", s=30, color=f"C{(j + 6) % 10}", label=lab,
-                   depthshade=False)
-    for label, o, R in fr:
-        for axis, c in enumerate(("tab:red", "tab:green", "tab:blue")):
-            ax.quiver(*o, *(0.8 * L * R[:, axis]), color=c, lw=1.6,
-                      arrow_length_ratio=0.2)
-        ax.scatter(*o, color="k", s=10)
-        ax.text(*(o - 0.06 * span), label, fontsize=9)
-    mid = 0.5 * (pts.min(0) + pts.max(0))
-    half = 0.5 * span + 0.5 * L
-    ax.set_xlim(mid[0] - half, mid[0] + half)
-    ax.set_ylim(mid[1] - half, mid[1] + half)
-    ax.set_zlim(mid[2] - half, mid[2] + half)
-    ax.set_box_aspect((1, 1, 1))
-    ax.set_xlabel(LABELS["x"])
-    ax.set_ylabel(LABELS["y"])
-    ax.set_zlabel(LABELS["z"])
-    ax.locator_params(nbins=4)
-    ax.view_init(*view)
-    if pts_extra:
-        ax.legend(loc="upper left")
-    if title:
-        ax.set_title(title)
-    return fig
-
-
 def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
                     ylim=None):
     """Magnitude of chosen elements of several responses, one panel each.
@@ -952,16 +708,16 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
     return fig
 
 
-def diag_offdiag_bode(H, f, *, labels=None, ylabel=LABELS["acc_force"],
+def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
                       fig=None, ylim=None):
     """Magnitude of diagonal vs off-diagonal elements, and the diagonal phase.
 
     Parameters
     ----------
-    H : ndarray, complex, shape (N, n, n) or control.StateSpace
-        Frequency response (or the system, evaluated at ``2 pi f``).
     f : array_like, shape (N,)
         Frequencies [Hz].
+    H : ndarray, complex, shape (N, n, n) or control.StateSpace
+        Frequency response (or the system, evaluated at ``2 pi f``).
     labels : list of str, optional
         Names of the ``min(p, m)`` diagonal elements.
     ylabel : str
@@ -1002,7 +758,7 @@ def diag_offdiag_bode(H, f, *, labels=None, ylabel=LABELS["acc_force"],
         fig = plt.figure(figsize=(7, 5.2))
     ax_m, ax_p = fig.subplots(2, 1, sharex=True,
                               gridspec_kw={"height_ratios": [2, 1]})
-    diag_offdiag(H, f, ax=ax_m, labels=labels, ylabel=ylabel, ylim=ylim)
+    diag_offdiag(f, H, ax=ax_m, labels=labels, ylabel=ylabel, ylim=ylim)
     ax_m.set_xlabel("")
     n = min(H.shape[1], H.shape[2])
     for i in range(n):
@@ -1011,294 +767,5 @@ def diag_offdiag_bode(H, f, *, labels=None, ylabel=LABELS["acc_force"],
     ax_p.set_yticks([-180, -90, 0, 90, 180])
     ax_p.set_xlabel(LABELS["freq"])
     ax_p.set_ylabel(LABELS["phase"])
-    fig.tight_layout()
-    return fig
-
-
-# ----------------------------------------------------------------------
-# Stewart platform geometry (chapter 5)
-# ----------------------------------------------------------------------
-def stewart_geometry(model=None, *, spring_bottom_z=None, ax=None,
-                     view=(18, -62), title=None):
-    """3-D drawing of the Stewart platform from its model's parameters.
-
-    Draws, with :func:`manipulator_3d`, the legs between the bottom joints
-    ``a_i`` (squares) and the top joints ``b_i`` (dots), the centre of mass
-    {M} of the top platform with its axes (where the 6-axis inertial sensor
-    sits), and adds the outlines of the two platforms (through the joints)
-    and the three 3-axis springs (zig-zag lines from their bottom to their
-    top ends).
-
-    Parameters
-    ----------
-    model : RigidBodyModel, optional
-        From :func:`decoupling.plants.stewart_model` (default: the report's
-        parameters). Its actuator points and directions give ``b_i`` and
-        ``s_i``; ``a_i = b_i - l s_i`` with ``l`` the leg length of
-        :data:`decoupling.plants.STEWART_PARAMETERS` scaled to the model.
-    spring_bottom_z : float, optional
-        Height of the springs' bottom ends [m] relative to {M} (default
-        ``STEWART_PARAMETERS["spring_bottom_z"]``); the top ends are the
-        model's spring points.
-    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
-        A 3-D axes (``projection="3d"``).
-    view : (float, float)
-        Elevation and azimuth [deg].
-    title : str, optional
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Raises
-    ------
-    TypeError
-        If ``model`` is not a 6-DoF (spatial)
-        :class:`decoupling.plants.RigidBodyModel`, ``spring_bottom_z`` is
-        not a real number, or ``view`` is not a pair of real numbers.
-    ValueError
-        If ``spring_bottom_z`` is not finite or is not below the spring top
-        ends, ``view`` is not finite, or ``ax`` is not a 3-D axes.
-    """
-    from . import plants
-
-    if model is None:
-        model = plants.stewart_model()
-    if not isinstance(model, plants.RigidBodyModel) or model.ndof != 6:
-        raise TypeError(f"model must be a 6-DoF plants.RigidBodyModel (e.g. "
-                        f"plants.stewart_model()), got {type(model).__name__}")
-    P = plants.STEWART_PARAMETERS
-    zb = P["spring_bottom_z"] if spring_bottom_z is None else spring_bottom_z
-    zb = float(as_array(zb, "spring_bottom_z", ndim=0))
-    b = model.actuator_points
-    s = model.actuator_dirs
-    # leg length: the report's legs all have the same length; recover it
-    # from the default geometry's joint pairs
-    leg = float(np.linalg.norm(P["b"] - P["a"], axis=1).mean())
-    a = b - leg * s
-    tops = np.unique(np.round(model.spring_points, 12), axis=0)
-    if np.any(tops[:, 2] <= zb):
-        raise ValueError(f"spring_bottom_z must be below the spring top ends "
-                         f"(z = {tops[:, 2].min():.4g} m), got {zb:.4g}")
-    bottoms = tops.copy()
-    bottoms[:, 2] = zb
-    fig = manipulator_3d(b, a=a, frames={"{M}": np.zeros(3)},
-                         points={"sensor at {M}": np.zeros((1, 3))},
-                         ax=ax, view=view, title=title)
-    ax = fig.axes[0] if ax is None else ax
-    for pts, c in ((a, "0.45"), (b, "0.15")):
-        ang = np.arctan2(pts[:, 1], pts[:, 0])
-        ring = pts[np.argsort(ang)]
-        ring = np.vstack([ring, ring[:1]])
-        ax.plot(*ring.T, color=c, lw=0.8, ls="--")
-    for k, (p0, p1) in enumerate(zip(bottoms, tops)):
-        t = np.linspace(0.0, 1.0, 41)
-        wig = np.where((t > 0.15) & (t < 0.85),
-                       np.sin(2 * np.pi * 6 * (t - 0.15) / 0.7), 0.0)
-        r = 0.004 * wig
-        line = p0[None] + t[:, None] * (p1 - p0)[None]
-        line[:, 0] += r
-        ax.plot(*line.T, color="C7", lw=1.1,
-                label="3-axis springs" if k == 0 else None)
-    ax.legend(loc="upper left", fontsize=7)
-    return fig
-
-
-def placement_map(pmap, *, fig=None, floor=1e-10, points=None):
-    """Heat maps of the decoupling quality over the actuator positions.
-
-    Two rows (RGA-number at the crossover; largest Gershgorin radius over
-    the band) by two columns (Jacobian; SVD decoupling), logarithmic colour
-    scales shared along each row. The Gershgorin maps carry the contour
-    ``radius = 1`` (diagonal dominance over the whole band inside it); the
-    Jacobian maps the dashed locus ``pmap.tuning = 1`` where the uncoupled
-    rotation and x modes have the same frequency; the dotted line is the
-    body's edge ``la = l/2``; masked (degenerate) geometries are hatched.
-
-    Parameters
-    ----------
-    pmap : decoupling.sweep.PlacementMap
-        From :func:`decoupling.sweep.placement_map`.
-    fig : matplotlib.figure.Figure, optional
-        Figure to draw in (default: a new one).
-    floor : float
-        Values below ``floor`` [-] (perfect decoupling, round-off) are drawn
-        in the lowest colour; the colour bar says so.
-    points : dict of str -> (la, ha), optional
-        Geometries to mark [m]; default the report's nominal, "moved
-        actuators" (section 1.11) and combined-decoupling (1.12.3) points.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Raises
-    ------
-    TypeError
-        If ``pmap`` is not a :class:`decoupling.sweep.PlacementMap`,
-        ``floor`` is not a real number, ``points`` is not a dict of real
-        pairs, or ``fig`` is not a Figure.
-    ValueError
-        If ``floor`` is not positive and finite, or a point is not a
-        finite pair ``(la, ha)``.
-    """
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import LogNorm
-
-    from . import sweep
-
-    if not isinstance(pmap, sweep.PlacementMap):
-        raise TypeError(f"pmap must be a sweep.PlacementMap (from "
-                        f"sweep.placement_map), got {type(pmap).__name__}")
-    floor = as_positive(floor, "floor")
-    if points is None:
-        points = {"nominal (1.2)": sweep.NOMINAL,
-                  "moved actuators (1.11)": sweep.MOVED,
-                  "combined decoupling (1.12.3)": sweep.COMBINED}
-    points = {lab: tuple(as_array(v, f"points[{lab!r}]", shape=(2,)))
-              for lab, v in _as_dict(points, "points").items()}
-    fig = _check_fig(fig)
-    if fig is None:
-        fig = plt.figure(figsize=(9.5, 7.4))
-    axes = fig.subplots(2, 2, sharex=True, sharey=True)
-    rows = [("rga", f"RGA-number at {pmap.fc:g} Hz [-]"),
-            ("gershgorin", f"max Gershgorin radius, {pmap.f[0]:g}-"
-                           f"{pmap.f[-1]:g} Hz [-]")]
-    cols = [("jacobian", "Jacobian decoupling"), ("svd", "SVD decoupling")]
-    markers = ["*", "D", "o", "s", "^"]
-    l_half = pmap.parameters.get("l", 1.0) / 2
-    for r, (metric, label) in enumerate(rows):
-        data = [np.ma.masked_invalid(getattr(pmap, f"{metric}_{c}"))
-                for c, _ in cols]
-        vmax = max(float(d.max()) for d in data)
-        norm = LogNorm(vmin=floor, vmax=max(vmax, 10 * floor))
-        for c, ((name, title), Z) in enumerate(zip(cols, data)):
-            ax = axes[r, c]
-            cmap = plt.get_cmap("viridis").with_extremes(bad="0.85")
-            mesh = ax.pcolormesh(pmap.la, pmap.ha, np.ma.maximum(Z, floor),
-                                 norm=norm, cmap=cmap, shading="nearest",
-                                 rasterized=True)
-            if np.any(np.ma.getmaskarray(Z)):
-                ax.contourf(pmap.la, pmap.ha,
-                            np.ma.getmaskarray(Z).astype(float), levels=[0.5, 1.5],
-                            colors="none", hatches=["//"])
-            if metric == "gershgorin" and Z.min() < 1 < Z.max():
-                ax.contour(pmap.la, pmap.ha, Z.filled(np.nan), levels=[1.0],
-                           colors="w", linewidths=1.2)
-            ax.axvline(l_half, color="w", ls=":", lw=0.9)
-            if name == "jacobian" and pmap.tuning is not None:
-                ax.contour(pmap.la, pmap.ha, pmap.tuning, levels=[1.0],
-                           colors="C1", linestyles="--", linewidths=1.0)
-            for k, (lab, (x, y)) in enumerate(points.items()):
-                ax.plot(x, y, markers[k % len(markers)], color="C3", mec="w",
-                        ms=9 if k == 0 else 7, label=lab)
-            if r == 0:
-                ax.set_title(title)
-            if r == 1:
-                ax.set_xlabel(r"$l_a$, vertical struts at $x = \pm l_a$ [m]")
-            if c == 0:
-                ax.set_ylabel(r"$h_a$, horizontal strut at $y = -h_a$ [m]")
-            ax.grid(False)
-        cb = fig.colorbar(mesh, ax=list(axes[r]), extend="min", shrink=0.9)
-        cb.set_label(label + f"\n(values < {floor:g} at the floor)", fontsize=8)
-    axes[0, 0].legend(loc="lower right", fontsize=7, framealpha=0.9)
-    return fig
-
-
-def placement_detail(detail, *, pmap=None, fig=None):
-    """One actuator geometry: its drawing and the Gershgorin radii.
-
-    Parameters
-    ----------
-    detail : dict
-        From :func:`decoupling.sweep.geometry_detail` (keys ``"la"``,
-        ``"ha"`` [m], ``"f"``, ``"fc"`` [Hz], ``"radii"``,
-        ``"rga_number"`` are used).
-    pmap : decoupling.sweep.PlacementMap, optional
-        If given, a third panel shows its SVD Gershgorin map with the
-        geometry marked.
-    fig : matplotlib.figure.Figure, optional
-        Figure to draw in (default: a new one).
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-
-    Raises
-    ------
-    TypeError
-        If ``detail`` is not a dict, ``pmap`` is neither ``None`` nor a
-        :class:`decoupling.sweep.PlacementMap`, ``fig`` is not a Figure, or
-        an entry of ``detail`` has the wrong type (``la``, ``ha``, ``fc`` and
-        the RGA-numbers must be real numbers; ``f`` and ``radii`` as for
-        :func:`gershgorin`).
-    ValueError
-        If ``detail`` lacks one of the keys above, or an entry has a bad
-        value (non-finite ``la``/``ha``, ``fc`` not positive; ``f`` and
-        ``radii`` as for :func:`gershgorin`).
-    """
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import LogNorm
-    from matplotlib.patches import Rectangle
-
-    from . import plants, sweep
-
-    if not isinstance(detail, Mapping):
-        raise TypeError(f"detail must be a dict (from sweep.geometry_detail), "
-                        f"got {type(detail).__name__}")
-    missing = [k for k in ("la", "ha", "f", "fc", "radii", "rga_number")
-               if k not in detail]
-    if missing:
-        raise ValueError(f"detail must be a dict from sweep.geometry_detail; "
-                         f"it lacks the key(s) {missing}")
-    if pmap is not None and not isinstance(pmap, sweep.PlacementMap):
-        raise TypeError(f"pmap must be a sweep.PlacementMap or None, got "
-                        f"{type(pmap).__name__}")
-    la = as_real(detail["la"], "detail['la']")
-    ha = as_real(detail["ha"], "detail['ha']")
-    fc = as_positive(detail["fc"], "detail['fc']")
-    rga_n = _as_dict(detail["rga_number"], "detail['rga_number']")
-    missing = [k for k in ("Jacobian", "SVD") if k not in rga_n]
-    if missing:
-        raise ValueError(f"detail['rga_number'] lacks the key(s) {missing}")
-    rga_j = as_real(rga_n["Jacobian"], "detail['rga_number']['Jacobian']")
-    rga_s = as_real(rga_n["SVD"], "detail['rga_number']['SVD']")
-    fig = _check_fig(fig)
-    ncol = 3 if pmap is not None else 2
-    if fig is None:
-        fig = plt.figure(figsize=(3.6 * ncol + 1, 3.8))
-    axes = fig.subplots(1, ncol, gridspec_kw={"width_ratios": [1, 1.6] +
-                                              ([1.3] if pmap is not None else [])})
-    p = plants.gravimeter_parameters(la=la, ha=ha)
-    model = plants.gravimeter_model(la=la, ha=ha)
-    b, s = model.actuator_points, model.actuator_dirs
-    ax = axes[0]
-    ax.add_patch(Rectangle((-p["l"] / 2, -p["h"] / 2), p["l"], p["h"],
-                           fc="0.9", ec="k", lw=1))
-    manipulator_2d(b, a=b - p["deq"] * s, frames={"{M}": [0.0, 0.0]}, ax=ax)
-    sp = model.sensor_points
-    ax.plot(sp[:, 0], sp[:, 1], "^", color="k", ms=7, label="accelerometers")
-    ax.legend(loc="upper center", fontsize=6, ncol=2)
-    ax.set_aspect("equal")
-    ax.set_xlim(-p["l"] / 2 - p["deq"] - 0.15, max(p["l"] / 2, la) + 0.15)
-    ax.set_ylim(-p["h"] / 2 - p["deq"] - 0.15, p["h"] / 2 + 0.6)
-    ax.set_title(f"$l_a$ = {la:.3g} m, $h_a$ = {ha:.3g} m",
-                 fontsize=8)
-    ax.set_xlabel(LABELS["x"])
-    ax.set_ylabel(LABELS["y"])
-    gershgorin(detail["f"], detail["radii"], ax=axes[1], ylim=(1e-6, 1e3))
-    axes[1].set_title("RGA-number at {:g} Hz: Jacobian {:.2g}, SVD {:.2g}".format(
-        fc, rga_j, rga_s), fontsize=8)
-    if pmap is not None:
-        ax = axes[2]
-        Z = np.ma.maximum(pmap.gershgorin_svd, 1e-6)
-        mesh = ax.pcolormesh(pmap.la, pmap.ha, Z, norm=LogNorm(), shading="nearest",
-                             rasterized=True)
-        fig.colorbar(mesh, ax=ax, label="max Gershgorin radius [-]")
-        ax.plot(la, ha, "*", color="C3", mec="w", ms=11)
-        ax.set_title("SVD: max Gershgorin radius", fontsize=8)
-        ax.set_xlabel(r"$l_a$ [m]")
-        ax.set_ylabel(r"$h_a$ [m]")
-        ax.grid(False)
     fig.tight_layout()
     return fig

@@ -46,7 +46,11 @@ import numbers
 
 import numpy as np
 
-from ._validate import as_bool, as_nonnegative, as_positive
+from ._figures import as_dict as _as_dict
+from ._figures import fig_ax as _fig_ax
+from .plots import LABELS as _LABELS
+from ._validate import (as_array, as_bool, as_nonnegative, as_positive,
+                        as_real)
 
 __all__ = [
     "block_diagram",
@@ -55,6 +59,9 @@ __all__ = [
     "plant_block",
     "gravimeter",
     "strut",
+    "manipulator_2d",
+    "manipulator_3d",
+    "stewart_geometry",
 ]
 
 _BLOCK_SIZE = (1.0, 0.7)
@@ -65,19 +72,6 @@ _KINDS = ("block", "sum", "node", "branch")
 # ----------------------------------------------------------------------
 # validation helpers
 # ----------------------------------------------------------------------
-def _new_or_given(ax, figsize=None):
-    """``(fig, ax)``: a new figure if ``ax`` is None, else ``ax``'s."""
-    import matplotlib.pyplot as plt
-    from matplotlib.axes import Axes
-
-    if ax is None:
-        return plt.subplots(figsize=figsize)
-    if not isinstance(ax, Axes):
-        raise TypeError(f"ax must be a matplotlib Axes or None, got "
-                        f"{type(ax).__name__}")
-    return ax.figure, ax
-
-
 def _point(p, name):
     try:
         arr = np.asarray(p, dtype=float)
@@ -118,11 +112,9 @@ def _check_blocks(blocks):
                 raise ValueError(f"blocks[{i}]['size'] ({name!r}) must be "
                                  f"positive, got {size!r}")
         elif kind == "sum":
-            r = b.get("size", _SUM_RADIUS)
-            if not isinstance(r, numbers.Real) or r <= 0:
-                raise ValueError(f"blocks[{i}]['size'] ({name!r}) of a sum is "
-                                 f"its radius, a positive number; got {r!r}")
-            w = h = 2 * float(r)
+            r = as_positive(b.get("size", _SUM_RADIUS),
+                            f"blocks[{i}]['size'] ({name!r}), the radius of a sum,")
+            w = h = 2 * r
         else:
             w = h = 0.0
         label = b.get("label", "")
@@ -273,9 +265,7 @@ def _draw_group(ax, i, g, blocks):
     for m in members:
         if m not in blocks:
             raise ValueError(f"groups[{i}] names an unknown block {m!r}")
-    pad = g.get("pad", 0.25)
-    if not isinstance(pad, numbers.Real) or pad < 0:
-        raise ValueError(f"groups[{i}]['pad'] must be a number >= 0, got {pad!r}")
+    pad = as_nonnegative(g.get("pad", 0.25), f"groups[{i}]['pad']")
     lo = np.min([blocks[m]["xy"] - [blocks[m]["w"] / 2, blocks[m]["h"] / 2]
                  for m in members], axis=0) - pad
     hi = np.max([blocks[m]["xy"] + [blocks[m]["w"] / 2, blocks[m]["h"] / 2]
@@ -354,7 +344,7 @@ def block_diagram(blocks, wires, *, groups=(), ax=None, title=None,
     margin = as_nonnegative(margin, "margin")
     pts = [b["xy"] + s * np.array([b["w"], b["h"]]) / 2
            for b in B.values() for s in (-1, 1)]
-    fig, ax = _new_or_given(ax)
+    fig, ax = _fig_ax(ax)
     for b in B.values():
         _draw_block(ax, b)
     for i, w in enumerate(wires):
@@ -837,7 +827,7 @@ def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
     frames = {str(k): _point(v, f"frames[{k!r}]") for k, v in frames.items()}
     annotate = as_bool(annotate, "annotate")
     sensors = as_bool(sensors, "sensors")
-    fig, ax = _new_or_given(ax, figsize=(4.2 + 2.2 * l, 4.2 + 2.2 * h))
+    fig, ax = _fig_ax(ax, figsize=(4.2 + 2.2 * l, 4.2 + 2.2 * h))
     ax.add_patch(Rectangle((-l / 2, -h / 2), l, h, fc="0.92", ec="k", lw=1.5,
                            zorder=1))
     # struts from the model: body point b_i, direction s_i, ground end b - deq s
@@ -921,7 +911,7 @@ def strut(*, ax=None, **overrides):
     from . import plants
 
     p = plants.gravimeter_parameters(**overrides)
-    fig, ax = _new_or_given(ax, figsize=(5.0, 3.2))
+    fig, ax = _fig_ax(ax, figsize=(5.0, 3.2))
     L = 1.0
     _strut_symbol(ax, (0.0, 0.0), (0.0, L), scale=2.6, annotate=True,
                   fontsize=9, k=f"$k$ = {p['k']:.6g} N/m",
@@ -936,4 +926,329 @@ def strut(*, ax=None, **overrides):
     ax.set_ylim(-0.38, L + 0.25)
     ax.set_aspect("equal")
     ax.axis("off")
+    return fig
+
+
+# ----------------------------------------------------------------------
+# Manipulators: joints, struts and frames (chapters 3 to 5)
+# ----------------------------------------------------------------------
+def _as_view(view):
+    """``(elevation, azimuth)`` [deg], two finite real numbers."""
+    if isinstance(view, (str, bytes)) or not hasattr(view, "__len__") \
+            or len(view) != 2:
+        raise TypeError(f"view must be a pair (elevation, azimuth) in deg, "
+                        f"got {view!r}")
+    return as_real(view[0], "view"), as_real(view[1], "view")
+
+
+def _frames_arg(frames, d):
+    """Normalise ``frames`` to a list of (label, origin (d,), axes (d, d))."""
+    out = []
+    for label, val in _as_dict(frames or {}, "frames").items():
+        if isinstance(val, tuple) and len(val) == 2:
+            o, R = val
+            R = as_array(R, f"frames[{label!r}] rotation", shape=(d, d))
+        else:
+            o, R = val, np.eye(d)
+        o = as_array(o, f"frames[{label!r}]", shape=(d,))
+        out.append((label, o, R))
+    return out
+
+
+def _struts_arg(b, s, a, d_allowed):
+    b = as_array(b, "b", ndim=2)
+    if b.shape[1] not in d_allowed:
+        raise ValueError(f"b must have shape (n, {' or '.join(map(str, d_allowed))}), "
+                         f"got {b.shape}")
+    if s is not None:
+        s = as_array(s, "s", shape=b.shape)
+        norms = np.linalg.norm(s, axis=1)
+        if np.any(norms == 0):
+            raise ValueError("s has a zero-length direction")
+        s = s / norms[:, None]
+    if a is not None:
+        a = as_array(a, "a", shape=b.shape)
+    return b, s, a
+
+
+def _extent(*arrays):
+    pts = np.vstack([np.atleast_2d(x) for x in arrays if x is not None])
+    span = float(np.max(np.ptp(pts, axis=0))) if len(pts) > 1 else 1.0
+    return pts, span if span > 0 else 1.0
+
+
+def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
+                   lines=False, labels=True, ax=None, title=None):
+    """Planar manipulator: joints, struts, lines of action and frames.
+
+    Parameters
+    ----------
+    b : array_like, shape (n, 2)
+        Body-side joint points [m].
+    s : array_like, shape (n, 2), optional
+        Strut directions [-], drawn as arrows of ``length`` from ``b``.
+    a : array_like, shape (n, 2), optional
+        Ground-side joint points [m]; the strut is drawn as a segment
+        ``a -> b`` (with or without ``s``).
+    frames : dict of str -> origin (2,) or (origin, rotation (2, 2)), optional
+        Frames to draw as axis pairs, e.g. ``{"{M}": [0, 0], "{K}": O_K}``;
+        the labels go next to the origins.
+    k : array_like, shape (n,), optional
+        Strut stiffnesses [N/m], written next to the joints.
+    length : float, optional
+        Arrow and frame-axis length [m] (default: a fifth of the drawing).
+    lines : bool
+        Also draw each strut's line of action (dashed), whose distances to
+        an origin give the lever arms ``b x s``.
+    labels : bool
+        Number the struts (1-based).
+    ax : matplotlib.axes.Axes, optional
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        On arrays of the wrong shape or non-finite values, a zero-length
+        direction in ``s``, or a ``length`` that is not positive.
+    TypeError
+        If an array is not real and numeric, ``frames`` is not a dict,
+        ``length`` is not a real number, ``lines`` or ``labels`` is not a
+        bool, or ``ax`` is not an Axes.
+    """
+    b, s, a = _struts_arg(b, s, a, (2,))
+    fr = _frames_arg(frames, 2)
+    n = b.shape[0]
+    if k is not None:
+        k = as_array(k, "k", shape=(n,))
+    lines = as_bool(lines, "lines")
+    labels = as_bool(labels, "labels")
+    pts, span = _extent(b, a, *[o for _, o, _ in fr])
+    L = 0.2 * span if length is None else as_positive(length, "length")
+    fig, ax = _fig_ax(ax, figsize=(5.5, 4.5))
+    for i in range(n):
+        c = f"C{i % 10}"
+        if a is not None:
+            ax.plot(*np.c_[a[i], b[i]], color=c, lw=2.5, alpha=0.6)
+            ax.plot(*a[i], "s", color=c, ms=5)
+        if s is not None:
+            ax.annotate("", xy=b[i] + L * s[i], xytext=b[i],
+                        arrowprops=dict(arrowstyle="-|>", color=c, lw=1.5))
+            if lines:
+                t = np.array([-3.0, 3.0]) * span
+                ax.plot(b[i, 0] + t * s[i, 0], b[i, 1] + t * s[i, 1], ls=":",
+                        color=c, lw=0.9)
+        ax.plot(*b[i], "o", color=c, ms=6, label=f"$b_{{{i + 1}}}$" if labels else None)
+        if labels or k is not None:
+            txt = (f"{i + 1}" if labels else "") + \
+                  (f" (k={k[i]:g})" if k is not None else "")
+            ax.annotate(txt, b[i], xytext=(5, -11), textcoords="offset points",
+                        fontsize=8, color=c)
+    for j, (label, o, R) in enumerate(fr):
+        c = "k" if j == 0 else ("C3" if j == 1 else f"C{(j + 4) % 10}")
+        for axis in range(2):
+            ax.annotate("", xy=o + 0.8 * L * R[:, axis], xytext=o,
+                        arrowprops=dict(arrowstyle="->", color=c, lw=1.4))
+        ax.plot(*o, "o", color=c, ms=4, mfc="white")
+        ax.annotate(label, o, xytext=(-14, -13), textcoords="offset points",
+                    color=c, fontsize=9)
+    lo, hi = pts.min(0) - 0.35 * span, pts.max(0) + 0.35 * span
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_aspect("equal")
+    ax.set_xlabel(_LABELS["x"])
+    ax.set_ylabel(_LABELS["y"])
+    if title:
+        ax.set_title(title)
+    return fig
+
+
+def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
+                   length=None, labels=True, ax=None, title=None,
+                   view=(22, -60)):
+    """Spatial manipulator: joints, struts (segments or arrows) and frames.
+
+    Parameters
+    ----------
+    b : array_like, shape (n, 3)
+        Body-side joint points [m].
+    s : array_like, shape (n, 3), optional
+        Strut directions [-], drawn as arrows of ``length`` from ``b``.
+    a : array_like, shape (n, 3), optional
+        Ground-side joint points [m]; struts drawn as segments ``a -> b``
+        (e.g. the legs of a Stewart platform).
+    frames : dict of str -> origin (3,) or (origin, rotation (3, 3)), optional
+        Frames drawn as labelled x (red), y (green), z (blue) triads.
+    points : dict of str -> array_like (m, 3), optional
+        Other labelled points [m] (e.g. spring attachment points).
+    length : float, optional
+        Arrow and triad length [m] (default: a fifth of the drawing).
+    labels : bool
+        Number the struts (1-based).
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        A 3-D axes (``projection="3d"``).
+    title : str, optional
+    view : (float, float)
+        Elevation and azimuth [deg].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        On arrays of the wrong shape or non-finite values, a zero-length
+        direction in ``s``, a ``length`` that is not positive, a ``view``
+        that is not finite, or an ``ax`` that is not a 3-D axes.
+    TypeError
+        If an array is not real and numeric, ``frames`` or ``points`` is
+        not a dict, ``length`` is not a real number, ``labels`` is not a
+        bool, or ``view`` is not a pair of real numbers.
+    """
+    import matplotlib.pyplot as plt
+
+    b, s, a = _struts_arg(b, s, a, (3,))
+    fr = _frames_arg(frames, 3)
+    pts_extra = {lab: as_array(p, f"points[{lab!r}]", ndim=2, shape=(None, 3))
+                 for lab, p in _as_dict(points or {}, "points").items()}
+    n = b.shape[0]
+    labels = as_bool(labels, "labels")
+    view = _as_view(view)
+    if ax is None:
+        fig = plt.figure(figsize=(6, 5))
+        ax = fig.add_subplot(projection="3d")
+    else:
+        if getattr(ax, "name", "") != "3d":
+            raise ValueError("ax must be a 3-D axes (projection='3d')")
+        fig = ax.figure
+    pts, span = _extent(b, a, *[o for _, o, _ in fr], *pts_extra.values())
+    L = 0.2 * span if length is None else as_positive(length, "length")
+    for i in range(n):
+        c = f"C{i % 10}"
+        if a is not None:
+            ax.plot(*np.c_[a[i], b[i]], color=c, lw=2.2, alpha=0.75)
+            ax.scatter(*a[i], color=c, marker="s", s=14)
+        if s is not None:
+            ax.quiver(*b[i], *(L * s[i]), color=c, lw=1.4,
+                      arrow_length_ratio=0.25)
+        ax.scatter(*b[i], color=c, s=20, depthshade=False)
+        if labels:
+            ax.text(*(b[i] + 0.03 * span), f"{i + 1}", color=c, fontsize=7)
+    for j, (lab, p) in enumerate(pts_extra.items()):
+        ax.scatter(*p.T, marker="^", s=30, color=f"C{(j + 6) % 10}", label=lab,
+                   depthshade=False)
+    for label, o, R in fr:
+        for axis, c in enumerate(("tab:red", "tab:green", "tab:blue")):
+            ax.quiver(*o, *(0.8 * L * R[:, axis]), color=c, lw=1.6,
+                      arrow_length_ratio=0.2)
+        ax.scatter(*o, color="k", s=10)
+        ax.text(*(o - 0.06 * span), label, fontsize=9)
+    mid = 0.5 * (pts.min(0) + pts.max(0))
+    half = 0.5 * span + 0.5 * L
+    ax.set_xlim(mid[0] - half, mid[0] + half)
+    ax.set_ylim(mid[1] - half, mid[1] + half)
+    ax.set_zlim(mid[2] - half, mid[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_xlabel(_LABELS["x"])
+    ax.set_ylabel(_LABELS["y"])
+    ax.set_zlabel(_LABELS["z"])
+    ax.locator_params(nbins=4)
+    ax.view_init(*view)
+    if pts_extra:
+        ax.legend(loc="upper left")
+    if title:
+        ax.set_title(title)
+    return fig
+
+
+# ----------------------------------------------------------------------
+# Stewart platform geometry (chapter 5)
+# ----------------------------------------------------------------------
+def stewart_geometry(model=None, *, spring_bottom_z=None, ax=None,
+                     view=(18, -62), title=None):
+    """3-D drawing of the Stewart platform from its model's parameters.
+
+    Draws, with :func:`manipulator_3d`, the legs between the bottom joints
+    ``a_i`` (squares) and the top joints ``b_i`` (dots), the centre of mass
+    {M} of the top platform with its axes (where the 6-axis inertial sensor
+    sits), and adds the outlines of the two platforms (through the joints)
+    and the three 3-axis springs (zig-zag lines from their bottom to their
+    top ends).
+
+    Parameters
+    ----------
+    model : RigidBodyModel, optional
+        From :func:`decoupling.plants.stewart_model` (default: the report's
+        parameters). Its actuator points and directions give ``b_i`` and
+        ``s_i``; ``a_i = b_i - l s_i`` with ``l`` the leg length of
+        :data:`decoupling.plants.STEWART_PARAMETERS` scaled to the model.
+    spring_bottom_z : float, optional
+        Height of the springs' bottom ends [m] relative to {M} (default
+        ``STEWART_PARAMETERS["spring_bottom_z"]``); the top ends are the
+        model's spring points.
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D, optional
+        A 3-D axes (``projection="3d"``).
+    view : (float, float)
+        Elevation and azimuth [deg].
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        If ``model`` is not a 6-DoF (spatial)
+        :class:`decoupling.plants.RigidBodyModel`, ``spring_bottom_z`` is
+        not a real number, or ``view`` is not a pair of real numbers.
+    ValueError
+        If ``spring_bottom_z`` is not finite or is not below the spring top
+        ends, ``view`` is not finite, or ``ax`` is not a 3-D axes.
+    """
+    from . import plants
+
+    if model is None:
+        model = plants.stewart_model()
+    if not isinstance(model, plants.RigidBodyModel) or model.ndof != 6:
+        raise TypeError(f"model must be a 6-DoF plants.RigidBodyModel (e.g. "
+                        f"plants.stewart_model()), got {type(model).__name__}")
+    P = plants.STEWART_PARAMETERS
+    zb = P["spring_bottom_z"] if spring_bottom_z is None else spring_bottom_z
+    zb = float(as_array(zb, "spring_bottom_z", ndim=0))
+    b = model.actuator_points
+    s = model.actuator_dirs
+    # leg length: the report's legs all have the same length; recover it
+    # from the default geometry's joint pairs
+    leg = float(np.linalg.norm(P["b"] - P["a"], axis=1).mean())
+    a = b - leg * s
+    tops = np.unique(np.round(model.spring_points, 12), axis=0)
+    if np.any(tops[:, 2] <= zb):
+        raise ValueError(f"spring_bottom_z must be below the spring top ends "
+                         f"(z = {tops[:, 2].min():.4g} m), got {zb:.4g}")
+    bottoms = tops.copy()
+    bottoms[:, 2] = zb
+    fig = manipulator_3d(b, a=a, frames={"{M}": np.zeros(3)},
+                         points={"sensor at {M}": np.zeros((1, 3))},
+                         ax=ax, view=view, title=title)
+    ax = fig.axes[0] if ax is None else ax
+    for pts, c in ((a, "0.45"), (b, "0.15")):
+        ang = np.arctan2(pts[:, 1], pts[:, 0])
+        ring = pts[np.argsort(ang)]
+        ring = np.vstack([ring, ring[:1]])
+        ax.plot(*ring.T, color=c, lw=0.8, ls="--")
+    for k, (p0, p1) in enumerate(zip(bottoms, tops)):
+        t = np.linspace(0.0, 1.0, 41)
+        wig = np.where((t > 0.15) & (t < 0.85),
+                       np.sin(2 * np.pi * 6 * (t - 0.15) / 0.7), 0.0)
+        r = 0.004 * wig
+        line = p0[None] + t[:, None] * (p1 - p0)[None]
+        line[:, 0] += r
+        ax.plot(*line.T, color="C7", lw=1.1,
+                label="3-axis springs" if k == 0 else None)
+    ax.legend(loc="upper left", fontsize=7)
     return fig

@@ -59,7 +59,6 @@ __all__ = [
     "decoupled_responses",
     "placement_map",
     "geometry_detail",
-    "explorer",
 ]
 
 #: The report's geometries ``(la, ha)`` [m]: nominal (section 1.2), the
@@ -505,56 +504,3 @@ def geometry_detail(la: float, ha: float, *, f=None, fc: float = 10.0,
                       for k, v in names.items()},
             "rga_number": {k: float(metrics.rga_number(res[v + "_wc"][0]))
                            for k, v in names.items()}}
-
-
-def explorer(pmap: PlacementMap | None = None):
-    """Interactive view (ipywidgets sliders for ``la``, ``ha``, ``c``).
-
-    Shows :func:`decoupling.plots.placement_detail` for the chosen
-    geometry and, if ``pmap`` is given, marks it on the RGA-number maps.
-
-    Parameters
-    ----------
-    pmap : PlacementMap, optional
-        From :func:`placement_map`.
-
-    Returns
-    -------
-    ipywidgets.interactive
-        Display it in a notebook (a live kernel is needed to move the
-        sliders; the static site shows the static maps instead).
-
-    Raises
-    ------
-    TypeError
-        If ``pmap`` is neither ``None`` nor a :class:`PlacementMap`.
-    ModuleNotFoundError
-        If ipywidgets (or IPython) is not installed.
-    """
-    if pmap is not None and not isinstance(pmap, PlacementMap):
-        raise TypeError(f"pmap must be a PlacementMap (from placement_map) or "
-                        f"None, got {type(pmap).__name__}")
-    import ipywidgets as widgets
-    import matplotlib.pyplot as plt
-    from IPython.display import display
-
-    from . import plots
-
-    def show(la=NOMINAL[0], ha=NOMINAL[1], c=20.0):
-        try:
-            detail = geometry_detail(la, ha, c=c)
-        except ValueError as exc:
-            print(exc)
-            return
-        fig = plots.placement_detail(detail, pmap=pmap)
-        display(fig)
-        plt.close(fig)
-
-    return widgets.interactive(
-        show,
-        la=widgets.FloatSlider(value=NOMINAL[0], min=0.025, max=0.75,
-                               step=0.025, description="la [m]"),
-        ha=widgets.FloatSlider(value=NOMINAL[1], min=-0.85, max=0.85,
-                               step=0.05, description="ha [m]"),
-        c=widgets.FloatLogSlider(value=20.0, base=10, min=0, max=3,
-                                 step=0.1, description="c [N/(m/s)]"))

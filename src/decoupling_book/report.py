@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validate import as_array, as_bool, as_int, as_names
+from decoupling._validate import as_array, as_bool, as_int, as_names
 
 __all__ = ["fmt_number", "matrix_markdown", "compare", "comparison_markdown",
            "comparison_table", "Agreement"]

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._validate import as_positive, as_real
+from decoupling._validate import as_positive, as_real
 
 __all__ = [
     "GRAVIMETER_POLES", "TABLE_1_1", "TABLE_1_2_U", "TABLE_1_3_V",

@@ -70,8 +70,10 @@ class Outcome(NamedTuple):
 def _cases():
     import control as ct
 
-    from . import decouple, design, freqresp, kinematics, metrics, plants, report
-    from ._freqresp import evalfr
+    from decoupling import (decouple, design, evalfr, freqresp, kinematics,
+                            metrics, plants)
+
+    from . import report
 
     G = plants.gravimeter()
     m = plants.gravimeter_model()

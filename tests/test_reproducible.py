@@ -20,6 +20,8 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
+pytestmark = pytest.mark.slow
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 #: A cheap chapter with figures, glued numbers and Markdown tables.
 CHAPTER = ROOT / "book" / "ch3_planar_stiffness.ipynb"

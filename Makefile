@@ -23,10 +23,13 @@ test: $(STAMP)
 	$(BIN)/python -m pytest tests
 	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book
 
-## lab: open the notebooks interactively in JupyterLab
+## lab: open the notebooks interactively in JupyterLab, with jupyterlab-myst
+## (MyST directives, {numref}, {eval}); as root (CI, these machines) it adds
+## --allow-root. LAB_ARGS passes more options, e.g. LAB_ARGS=--no-browser.
+ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root)
 lab: $(STAMP)
-	$(BIN)/python -m pip install --quiet jupyterlab
-	$(BIN)/jupyter lab book
+	$(BIN)/python -m pip install --quiet "jupyterlab>=4" "jupyterlab-myst>=2"
+	$(BIN)/jupyter lab book $(ROOT_FLAG) $(LAB_ARGS)
 
 ## bench: run the benchmarks (prints ratios against python-control)
 bench: $(STAMP)

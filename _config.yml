@@ -20,7 +20,10 @@ exclude_patterns:
   - "**/.pytest_cache"
 
 execute:
-  execute_notebooks: force
+  # inline: myst-nb runs each notebook while Sphinx reads it, so that the
+  # prose's {eval} roles get the kernel's values (they render the same in
+  # JupyterLab with jupyterlab-myst); only changed pages are re-read.
+  execute_notebooks: inline
   timeout: 900
   raise_on_error: true
   allow_errors: false

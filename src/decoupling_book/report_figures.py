@@ -1,0 +1,153 @@
+"""The report's 46 figures, as the book must mirror them.
+
+One entry per figure of the report (numbered as the report numbers them:
+chapter, then order), read by eye from the report's own images
+(``report_source/figs/<png>.png``, for checking only: none of them is in
+this project). For a plot, the entry gives what the book's counterpart must
+show: the frequency span of the data axes, their limits, the scales, the
+units of the magnitude axis and the legend entries. The book may add to a
+figure, never remove: its axes must cover at least the report's.
+
+``tests/test_report_figures.py`` reads the book's executed notebooks
+(``_build/jupyter_execute``), where :func:`decoupling_book.nb.figure`
+records, for each figure that mirrors a report figure, the ranges, scales,
+labels and legends of its axes, and checks them against this table.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["ReportFigure", "FIGURES"]
+
+
+@dataclass(frozen=True)
+class ReportFigure:
+    """What one report figure shows.
+
+    Parameters
+    ----------
+    png : str
+        Name of the report's image, without ``.png``.
+    kind : {"plot", "schematic"}
+        ``"plot"``: data on axes, checked; ``"schematic"``: a drawing, a
+        block diagram, a CAD view or a screenshot (the book draws its own
+        from the model's parameters).
+    caption : str
+        The report's caption (shortened).
+    x : (float, float), optional
+        Span of the horizontal axis, in its unit (Hz for frequency plots).
+    y : (float, float), optional
+        Limits of the vertical axis of the magnitude (main) panels.
+    xscale, yscale : {"log", "linear"}
+        Scales of those axes.
+    phase : (float, float), optional
+        Limits [deg] of the phase panels, if the figure has any.
+    yunit : str
+        Unit the magnitude axis must name (a substring of its label), e.g.
+        ``"m/s^2/N"``; empty: not checked.
+    legend : tuple of str
+        Legend entries the report shows (each must appear, as a substring,
+        among the book's legend entries of that figure).
+    panels : int
+        Number of data panels (axes) of the report's figure; 0: not checked.
+
+    Raises
+    ------
+    TypeError
+        If a field is missing or unknown (the dataclass constructor).
+    dataclasses.FrozenInstanceError
+        On assignment to a field (the dataclass is frozen).
+    """
+
+    png: str
+    kind: str
+    caption: str
+    x: tuple | None = None
+    y: tuple | None = None
+    xscale: str = "log"
+    yscale: str = "log"
+    phase: tuple | None = None
+    yunit: str = ""
+    legend: tuple = ()
+    panels: int = 0
+
+
+#: The report's figures, by number ("1.4" is the 4th figure of chapter 1).
+FIGURES = {
+    # ---- chapter 1 --------------------------------------------------
+    "1.1": ReportFigure("gravimeter_model", "schematic", 'Model of the gravimeter'),
+    "1.2": ReportFigure("leg_model", "schematic", 'Model of the struts'),
+    "1.3": ReportFigure("gravimeter_plant_schematic", "schematic", 'Schematic of the gravimeter plant'),
+    "1.4": ReportFigure("open_loop_tf", "plot", 'Open Loop Transfer Function from 3 Actuators to 4 Accelerometers',
+                  x=None, y=None),
+    "1.5": ReportFigure("gravimeter_decouple_jacobian", "schematic", 'Decoupled plant G_x using the Jacobian matrix J'),
+    "1.6": ReportFigure("gravimeter_jacobian_plant", "plot", 'Diagonal and off-diagonal elements of G_x',
+                  x=None, y=None),
+    "1.7": ReportFigure("gravimeter_decouple_svd", "schematic", 'Decoupled plant G_SVD using the Singular Value Decomposition'),
+    "1.8": ReportFigure("gravimeter_svd_plant", "plot", 'Diagonal and off-diagonal elements of G_svd',
+                  x=None, y=None),
+    "1.9": ReportFigure("gravimeter_gershgorin_radii", "plot", 'Gershgorin Radii of the Coupled and Decoupled plants',
+                  x=None, y=None),
+    "1.10": ReportFigure("gravimeter_rga", "plot", 'Obtained norm of RGA elements for the SVD decoupled plant and the Jacobian decoupled plant',
+                  x=None, y=None),
+    "1.11": ReportFigure("gravimeter_rga_num", "plot", 'RGA-Number for the Gravimeter',
+                  x=None, y=None),
+    "1.12": ReportFigure("gravimeter_decoupled_plant_svd", "plot", 'Decoupled Plant using SVD',
+                  x=None, y=None),
+    "1.13": ReportFigure("gravimeter_decoupled_plant_jacobian", "plot", 'Gravimeter plant from forces (torques) of the legs to the (angular) accelerations, with the coupling terms',
+                  x=None, y=None),
+    "1.14": ReportFigure("centralized_control_gravimeter", "schematic", 'Control Diagram for the Centralized control'),
+    "1.15": ReportFigure("svd_control_gravimeter", "schematic", 'Control Diagram for the SVD control'),
+    "1.16": ReportFigure("gravimeter_comp_loop_gain_diagonal", "plot", 'Comparison of the diagonal elements of the loop gains for the SVD control architecture and the Jacobian one',
+                  x=None, y=None),
+    "1.17": ReportFigure("gravimeter_platform_simscape_cl_transmissibility", "plot", 'Obtained Transmissibility',
+                  x=None, y=None),
+    "1.18": ReportFigure("gravimeter_cl_transmissibility_coupling", "plot", 'Obtain coupling terms of the transmissibility matrix',
+                  x=None, y=None),
+    "1.19": ReportFigure("gravimeter_transmissibility_offset_act", "plot", 'Transmissibility for the initial CL system and when the position of actuators are changed',
+                  x=None, y=None),
+    "1.20": ReportFigure("gravimeter_model_M", "schematic", 'Choice of {O} such that the Mass Matrix is Diagonal'),
+    "1.21": ReportFigure("jac_decoupling_M", "plot", 'Diagonal and off-diagonal elements of the decoupled plant',
+                  x=None, y=None),
+    "1.22": ReportFigure("gravimeter_model_K", "schematic", 'Choice of {O} such that the Stiffness Matrix is Diagonal'),
+    "1.23": ReportFigure("jac_decoupling_K", "plot", 'Diagonal and off-diagonal elements of the decoupled plant',
+                  x=None, y=None),
+    "1.24": ReportFigure("gravimeter_model_KM", "schematic", 'Ideal location of the actuators such that both the mass and stiffness matrices are diagonal'),
+    "1.25": ReportFigure("jac_decoupling_KM", "plot", 'Diagonal and off-diagonal elements of the decoupled plant',
+                  x=None, y=None),
+    "1.26": ReportFigure("gravimeter_svd_low_damping", "plot", 'Diagonal and off-diagonal term when decoupling with SVD on the gravimeter with small damping',
+                  x=None, y=None),
+    "1.27": ReportFigure("gravimeter_svd_high_damping", "plot", 'Diagonal and off-diagonal term when decoupling with SVD on the gravimeter with high damping',
+                  x=None, y=None),
+    # ---- chapter 2 --------------------------------------------------
+    "2.1": ReportFigure("gravimeter_model_analytical", "schematic", 'Model of the gravimeter'),
+    # ---- chapter 3 --------------------------------------------------
+    "3.1": ReportFigure("3dof_model_fully_parallel", "schematic", 'Example of 3DoF parallel platform'),
+    "3.2": ReportFigure("3dof_model_fully_parallel", "schematic", 'Example of 3DoF parallel platform'),
+    "3.3": ReportFigure("model_planar_2", "schematic", 'Planar Manipulator'),
+    # ---- chapter 4 --------------------------------------------------
+    "4.1": ReportFigure("stewart_architecture_example", "schematic", 'Parallel manipulator Example'),
+    # ---- chapter 5 --------------------------------------------------
+    "5.1": ReportFigure("SP_assembly", "schematic", 'Stewart Platform CAD View'),
+    "5.2": ReportFigure("stewart_simscape", "schematic", 'General view of the Simscape Model'),
+    "5.3": ReportFigure("stewart_platform_details", "schematic", 'Simscape model of the Stewart platform'),
+    "5.4": ReportFigure("stewart_platform_plant", "schematic", 'Considered plant G = [G_d; G_u]'),
+    "5.5": ReportFigure("stewart_platform_coupled_plant", "plot", 'Magnitude of all 36 elements of the transfer function matrix G_u',
+                  x=None, y=None),
+    "5.6": ReportFigure("plant_decouple_jacobian", "schematic", 'Decoupled plant G_x using the Jacobian matrix J'),
+    "5.7": ReportFigure("plant_decouple_svd", "schematic", 'Decoupled plant G_SVD using the Singular Value Decomposition'),
+    "5.8": ReportFigure("simscape_model_gershgorin_radii", "plot", 'Gershgorin Radii of the Coupled and Decoupled plants',
+                  x=None, y=None),
+    "5.9": ReportFigure("simscape_model_rga", "plot", 'Obtained norm of RGA elements for the SVD decoupled plant and the Jacobian decoupled plant',
+                  x=None, y=None),
+    "5.10": ReportFigure("simscape_model_decoupled_plant_svd", "plot", 'Decoupled Plant using SVD',
+                  x=None, y=None),
+    "5.11": ReportFigure("simscape_model_decoupled_plant_jacobian", "plot", 'Stewart platform plant from forces (torques) of the legs to the (angular) accelerations, with the coupling terms',
+                  x=None, y=None),
+    "5.12": ReportFigure("centralized_control", "schematic", 'Control Diagram for the Centralized control'),
+    "5.13": ReportFigure("svd_control", "schematic", 'Control Diagram for the SVD control'),
+    "5.14": ReportFigure("stewart_comp_loop_gain_diagonal", "plot", 'Comparison of the diagonal elements of the loop gains for the SVD control architecture and the Jacobian one',
+                  x=None, y=None),
+    "5.15": ReportFigure("stewart_platform_simscape_cl_transmissibility", "plot", 'Obtained Transmissibility',
+                  x=None, y=None),
+}

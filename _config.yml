@@ -20,10 +20,12 @@ exclude_patterns:
   - "**/.pytest_cache"
 
 execute:
-  # inline: myst-nb runs each notebook while Sphinx reads it, so that the
-  # prose's {eval} roles get the kernel's values (they render the same in
-  # JupyterLab with jupyterlab-myst); only changed pages are re-read.
-  execute_notebooks: inline
+  # force: every page is executed on each build. A chapter whose prose uses
+  # {eval} (numbers that render the same in JupyterLab with jupyterlab-myst)
+  # sets "mystnb": {"execution_mode": "inline"} in its notebook metadata, so
+  # that myst-nb runs it while Sphinx reads it and {eval} gets the kernel's
+  # values.
+  execute_notebooks: force
   timeout: 900
   raise_on_error: true
   allow_errors: false

@@ -2,18 +2,18 @@
 
 Modules
 -------
-plants      the report's gravimeter and Stewart platform, rebuilt analytically
-kinematics  strut Jacobians, stiffness matrices, frames of diagonal stiffness
-decouple    Jacobian and SVD decoupling, real approximation
-metrics     Gershgorin radii, RGA, RGA-number (vectorised over frequency)
-design      diagonal controllers and closed loops
-study       the whole Jacobian-vs-SVD comparison of a plant in one call
-sweep       decoupling quality of the gravimeter over actuator positions
-analytic    sympy derivations of the gravimeter (report section 2); imported
-            on first use, so that ``import decoupling`` does not load sympy
-plots       frequency-domain figures (matplotlib, imported when a plot is drawn)
-schematics  model drawings, manipulator geometry and block diagrams
-freqresp    fast frequency responses ``(N, p, m)``
+- ``plants``: the report's gravimeter and Stewart platform, rebuilt analytically
+- ``kinematics``: strut Jacobians, stiffness matrices, frames of diagonal stiffness
+- ``decouple``: Jacobian and SVD decoupling, real approximation
+- ``metrics``: Gershgorin radii, RGA, RGA-number (vectorised over frequency)
+- ``design``: diagonal controllers and closed loops
+- ``study``: the whole Jacobian-vs-SVD comparison of a plant in one call
+- ``sweep``: decoupling quality of the gravimeter over actuator positions
+- ``analytic``: sympy derivations of the gravimeter (report section 2),
+  imported on first use, so that ``import decoupling`` does not load sympy
+- ``plots``: frequency-domain figures (matplotlib, imported when a plot is drawn)
+- ``schematics``: model drawings, manipulator geometry and block diagrams
+- ``freqresp``, ``evalfr``: fast frequency responses ``(N, p, m)``
 
 ``import decoupling`` loads numpy only: python-control, scipy.signal, sympy
 and matplotlib are imported by the functions that need them.

@@ -2,17 +2,18 @@
 
 The library, :mod:`decoupling`, never imports this package. It holds
 
-report          side-by-side comparison of the report's printed numbers
-                with the recomputed ones, and Markdown tables
-reported        the numbers the report prints, typed once
-report_figures  what the report's figures show (spans, limits, legends), typed once
-analytic_report the report's own formulas and tables of section 2, beside
-                :mod:`decoupling.analytic`
-badinput        the catalogue of bad calls behind the page "Bad input and
-                the answers it gets"
-placement       the actuator-placement chapter's figures and explorer
-nb              figures, tables and numbers that read the same in JupyterLab
-                and on the site
+- ``report``: side-by-side comparison of the report's printed numbers with
+  the recomputed ones, and the book's Markdown tables (:func:`report.markdown_table`)
+- ``reported``: the numbers the report prints, typed once
+- ``report_figures``: what the report's figures show (spans, limits,
+  legends), typed once
+- ``analytic_report``: the report's own formulas and tables of section 2,
+  beside :mod:`decoupling.analytic`
+- ``badinput``: the catalogue of bad calls behind the page "Bad input and
+  the answers it gets"
+- ``placement``: the actuator-placement chapter's figures and explorer
+- ``nb``: figures, tables and numbers that read the same in JupyterLab and
+  on the site
 """
 __all__ = ["report", "reported", "report_figures", "analytic_report", "badinput",
            "placement", "nb"]

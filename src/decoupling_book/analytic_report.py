@@ -17,7 +17,7 @@ import sympy as sp
 from decoupling._validate import as_bool
 from decoupling.analytic import evaluate, matrices, symbols
 
-from .report import compare, fmt_number
+from .report import compare, markdown_table
 
 __all__ = ["report_formulas", "report_pipeline", "REPORT_TABLES", "report_table",
            "table_markdown", "table_agreement", "equation_markdown"]
@@ -226,14 +226,11 @@ def table_markdown(number: str, **params) -> str:
         not a table, and for bad parameters.
     """
     t = report_table(number, **params)
-    lines = ["| entry | report (printed) | report's formula, recomputed | "
-             "from the energies |", "|---|---:|---:|---:|"]
-    for i in range(3):
-        for j in range(i, 3):
-            lines.append(f"| ({i + 1},{j + 1}) | {fmt_number(t['printed'][i, j], 6)} | "
-                         f"{fmt_number(t['reproduced'][i, j], 6)} | "
-                         f"{fmt_number(t['derived'][i, j], 6)} |")
-    return "\n".join(lines) + "\n"
+    rows = [[f"({i + 1},{j + 1})", t["printed"][i, j], t["reproduced"][i, j],
+             t["derived"][i, j]] for i in range(3) for j in range(i, 3)]
+    return markdown_table(rows, ["entry", "report (printed)",
+                                 "report's formula, recomputed",
+                                 "from the energies"], sig=6)
 
 
 def table_agreement(number: str, *, decimals: int = 1, **params) -> str:

@@ -16,6 +16,8 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
+from .report import markdown_table
+
 __all__ = ["Case", "Outcome", "CASES", "run", "table"]
 
 
@@ -271,10 +273,6 @@ def run(cases=None) -> list:
     return out
 
 
-def _cell(text: str) -> str:
-    return text.replace("|", "\\|").replace("\n", " ")
-
-
 def table(outcomes=None) -> str:
     """The outcomes as a Markdown table (function, bad input, answer, message).
 
@@ -303,9 +301,6 @@ def table(outcomes=None) -> str:
                 isinstance(o.kind, str) and isinstance(o.message, str)):
             raise TypeError(f"outcomes[{i}] must be an Outcome(case: Case, "
                             f"kind: str, message: str), got {o!r}")
-    lines = ["| Function | Bad input | Answer | Message |",
-             "|---|---|---|---|"]
-    for o in outcomes:
-        lines.append(f"| `{o.case.function}` | {_cell(o.case.bad_input)} | "
-                     f"`{o.kind}` | {_cell(o.message)} |")
-    return "\n".join(lines) + "\n"
+    rows = [[f"`{o.case.function}`", o.case.bad_input, f"`{o.kind}`", o.message]
+            for o in outcomes]
+    return markdown_table(rows, ["Function", "Bad input", "Answer", "Message"])

@@ -10,7 +10,7 @@ import numpy as np
 
 from decoupling._validate import as_array, as_bool, as_int, as_names
 
-__all__ = ["fmt_number", "matrix_markdown", "compare", "comparison_markdown",
+__all__ = ["fmt_number", "markdown_table", "matrix_markdown", "compare", "comparison_markdown",
            "comparison_table", "Agreement"]
 
 
@@ -54,8 +54,105 @@ def fmt_number(x, sig: int = 3) -> str:
     return f"{x:.{sig}g}"
 
 
-def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None) -> str:
-    """A matrix as a Markdown table.
+def _cell(v, sig, zero) -> str:
+    """One table cell: a number (``sig`` digits, 0 below ``zero``) or text."""
+    if isinstance(v, str):
+        return v.replace("|", "\\|").replace("\n", " ")
+    if zero is not None and np.ndim(v) == 0 and not isinstance(v, (bool, np.bool_)) \
+            and np.isfinite(v) and abs(v) <= zero:
+        return "0"
+    return fmt_number(v, sig)
+
+
+def markdown_table(rows, header, *, align=None, sig: int = 3, zero=None) -> str:
+    """THE Markdown table of the book: every table goes through here.
+
+    Parameters
+    ----------
+    rows : sequence of sequence
+        One sequence of cells per row; a cell is a string (Markdown, kept
+        as is, ``|`` escaped) or a number (formatted with ``sig``
+        significant digits by :func:`fmt_number`).
+    header : sequence of str
+        Column titles, one per cell of a row.
+    align : sequence of {"l", "r", "c"}, optional
+        Alignment per column; default: numbers right, text left (read from
+        the first row).
+    sig : int
+        Significant digits of the numbers.
+    zero : float, optional
+        Numbers with ``|x| <= zero`` print as ``0`` (rounding noise of an
+        exact zero, e.g. ``-5.55e-17``).
+
+    Returns
+    -------
+    str
+        The table, one line per row after two header lines, ending in a
+        newline.
+
+    Raises
+    ------
+    TypeError
+        If ``header`` is not a sequence of strings, a row is not a
+        sequence, a cell is neither a string nor a number, or ``sig`` is
+        not an integer.
+    ValueError
+        If a row does not have one cell per column, ``align`` does not
+        have one of ``l, r, c`` per column, ``sig < 1`` or ``zero`` is
+        negative.
+
+    Examples
+    --------
+    >>> print(markdown_table([["x", 1.23456], ["y", -5.5e-17]], ["name", "value"],
+    ...                      zero=1e-12), end="")
+    | name | value |
+    |:---|---:|
+    | x | 1.23 |
+    | y | 0 |
+    """
+    sig = as_int(sig, "sig", minimum=1)
+    if zero is not None:
+        from decoupling._validate import as_nonnegative
+
+        zero = as_nonnegative(zero, "zero")
+    header = as_names(header, len(header) if hasattr(header, "__len__") and
+                      not isinstance(header, (str, bytes)) else 0, "header")
+    n = len(header)
+    if isinstance(rows, (str, bytes)) or not hasattr(rows, "__iter__"):
+        raise TypeError(f"rows must be a sequence of rows, got {type(rows).__name__}")
+    rows = [list(r) if not isinstance(r, (str, bytes)) and hasattr(r, "__iter__")
+            else r for r in rows]
+    for i, r in enumerate(rows):
+        if not isinstance(r, list):
+            raise TypeError(f"rows[{i}] must be a sequence of cells, got "
+                            f"{type(r).__name__}")
+        if len(r) != n:
+            raise ValueError(f"rows[{i}] has {len(r)} cells for {n} columns")
+    if align is None:
+        first = rows[0] if rows else ["x"] * n
+        align = ["l" if isinstance(v, str) else "r" for v in first]
+    align = list(align)
+    if len(align) != n or not all(a in ("l", "r", "c") for a in align):
+        raise ValueError(f"align must give one of 'l', 'r', 'c' per column "
+                         f"({n}), got {align!r}")
+    rule = {"l": ":---", "r": "---:", "c": ":---:"}
+    lines = ["| " + " | ".join(header) + " |",
+             "|" + "|".join(rule[a] for a in align) + "|"]
+    for i, r in enumerate(rows):
+        cells = []
+        for j, v in enumerate(r):
+            if not isinstance(v, str) and (np.ndim(v) != 0 or isinstance(
+                    v, (bool, np.bool_)) or not np.isscalar(v)):
+                raise TypeError(f"rows[{i}][{j}] must be a string or a number, "
+                                f"got {type(v).__name__}")
+            cells.append(_cell(v, sig, zero))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None,
+                    zero: float | None = 1e-12) -> str:
+    """A matrix as a Markdown table (:func:`markdown_table`).
 
     Parameters
     ----------
@@ -63,6 +160,9 @@ def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None) -> str:
     sig : int
         Significant digits.
     row_names, col_names : list of str, optional
+    zero : float, optional
+        Entries with ``|a| <= zero * max|A|`` print as ``0``: rounding noise
+        of an exact zero (default ``1e-12``); ``None`` prints every digit.
 
     Returns
     -------
@@ -72,8 +172,8 @@ def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None) -> str:
     ------
     TypeError, ValueError
         If ``A`` is not a finite 1-D or 2-D numeric array, ``sig`` is not a
-        positive integer, or ``row_names``/``col_names`` do not hold one
-        string per row/column.
+        positive integer, ``row_names``/``col_names`` do not hold one
+        string per row/column, or ``zero`` is negative.
     """
     A = np.atleast_2d(as_array(A, "A", ndim=(1, 2), allow_complex=True))
     sig = as_int(sig, "sig", minimum=1)
@@ -81,13 +181,19 @@ def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None) -> str:
     row_names = as_names(row_names, p, "row_names")
     col_names = as_names(col_names, m, "col_names")
     cols = col_names or [f"{j + 1}" for j in range(m)]
-    head = ("| |" if row_names else "|") + "|".join(f" {c} " for c in cols) + "|"
-    sep = ("|---|" if row_names else "|") + "|".join("---:" for _ in cols) + "|"
-    lines = [head, sep]
-    for i in range(p):
-        cells = "|".join(f" {fmt_number(v, sig)} " for v in A[i])
-        lines.append((f"| **{row_names[i]}** |" if row_names else "|") + cells + "|")
-    return "\n".join(lines) + "\n"
+    tol = None
+    if zero is not None:
+        from decoupling._validate import as_nonnegative
+
+        tol = as_nonnegative(zero, "zero") * float(np.abs(A).max())
+    if np.iscomplexobj(A) and tol is not None:      # noise in each part
+        A = np.where(np.abs(A.real) <= tol, 0, A.real) + \
+            1j * np.where(np.abs(A.imag) <= tol, 0, A.imag)
+    rows = [([f"**{row_names[i]}**"] if row_names else []) + list(A[i])
+            for i in range(p)]
+    header = ([" "] if row_names else []) + cols
+    align = (["l"] if row_names else []) + ["r"] * m
+    return markdown_table(rows, header, align=align, sig=sig, zero=tol)
 
 
 class Agreement(dict):
@@ -256,11 +362,8 @@ def comparison_table(computed, reported, *, sig=3, **kw):
     R = np.atleast_2d(np.asarray(reported, dtype=float))
     C = res["computed"]
     m = R.shape[1]
-    head = "|" + "|".join(f" report {j + 1} " for j in range(m)) + "| |" + \
-        "|".join(f" book {j + 1} " for j in range(m)) + "|"
-    sep = "|" + "|".join("---:" for _ in range(2 * m + 1)) + "|"
-    rows = [head, sep]
-    for i in range(R.shape[0]):
-        rows.append("|" + "|".join(f" {fmt_number(v, 4)} " for v in R[i]) + "| |" +
-                    "|".join(f" {fmt_number(v, sig)} " for v in C[i]) + "|")
-    return "\n".join(rows) + "\n", res
+    header = [f"report {j + 1}" for j in range(m)] + [" "] + \
+        [f"book {j + 1}" for j in range(m)]
+    rows = [[fmt_number(v, 4) for v in R[i]] + [""] +
+            [fmt_number(v, sig) for v in C[i]] for i in range(R.shape[0])]
+    return markdown_table(rows, header, align=["r"] * (2 * m + 1)), res

@@ -16,12 +16,14 @@ reported    the numbers the report prints, typed once
 study       the whole Jacobian-vs-SVD comparison of a plant in one call
 sweep       decoupling quality of the gravimeter over actuator positions
 freqresp    fast frequency responses ``(N, p, m)``
+identify    frequency responses measured from time records (H1, coherence)
 """
-from . import (analytic, badinput, decouple, design, kinematics, metrics,
-               plants, plots, report, reported, schematics, study, sweep)
+from . import (analytic, badinput, decouple, design, identify, kinematics,
+               metrics, plants, plots, report, reported, schematics, study,
+               sweep)
 from ._freqresp import evalfr, freqresp
 
 __all__ = ["plants", "kinematics", "decouple", "metrics", "design", "analytic",
            "plots", "schematics", "badinput", "report", "reported", "study",
-           "sweep", "freqresp", "evalfr"]
+           "sweep", "freqresp", "evalfr", "identify"]
 __version__ = "0.1.0"

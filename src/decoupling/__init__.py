@@ -14,16 +14,18 @@ Modules
 - ``plots``: frequency-domain figures (matplotlib, imported when a plot is drawn)
 - ``schematics``: model drawings, manipulator geometry and block diagrams
 - ``freqresp``, ``evalfr``: fast frequency responses ``(N, p, m)``
+- ``identify``: frequency responses measured from time records (H1, coherence)
 
 ``import decoupling`` loads numpy only: python-control, scipy.signal, sympy
 and matplotlib are imported by the functions that need them.
 """
-from . import (decouple, design, kinematics, metrics, plants, plots, schematics,
-               study, sweep)
+from . import (decouple, design, identify, kinematics, metrics, plants, plots,
+               schematics, study, sweep)
 from ._freqresp import evalfr, freqresp
 
 __all__ = ["plants", "kinematics", "decouple", "metrics", "design", "study",
-           "sweep", "analytic", "plots", "schematics", "freqresp", "evalfr"]
+           "sweep", "identify", "analytic", "plots", "schematics", "freqresp",
+           "evalfr"]
 __version__ = "0.1.0"
 
 _LAZY = ("analytic",)

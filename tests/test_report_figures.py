@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import pathlib
 
 import pytest
@@ -20,7 +21,8 @@ from decoupling_book import nb
 from decoupling_book.report_figures import FIGURES
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-EXECUTED = ROOT / "_build" / "jupyter_execute" / "book"
+EXECUTED = pathlib.Path(os.environ.get(
+    "DECOUPLING_EXECUTED", ROOT / "_build" / "jupyter_execute" / "book"))
 #: relative tolerance on a limit: 3 % (half a tick label's rounding)
 TOL = 0.03
 

@@ -474,7 +474,9 @@ def geometry_detail(la: float, ha: float, *, f=None, fc: float = 10.0,
         ``"f"`` (N,) [Hz]; ``"jacobian"``, ``"svd"``: (N, 3, 3) responses;
         ``"radii"``: dict name -> (N, 3) Gershgorin radii;
         ``"rga_number"``: dict name -> float, RGA-number at ``fc``;
-        ``"la"``, ``"ha"``, ``"fc"``.
+        ``"la"``, ``"ha"``, ``"fc"``; ``"parameters"``: all the
+        gravimeter's parameters of this geometry (see
+        :func:`decoupling.plants.gravimeter_parameters`).
 
     Raises
     ------
@@ -498,7 +500,9 @@ def geometry_detail(la: float, ha: float, *, f=None, fc: float = 10.0,
         raise ValueError(f"geometry la={la}, ha={ha} is degenerate: "
                          f"{res['reasons'][0]}")
     names = {"Jacobian": "jacobian", "SVD": "svd"}
+    params = plants.gravimeter_parameters(**dict(overrides, la=la, ha=ha))
     return {"f": f, "la": float(la), "ha": float(ha), "fc": float(fc),
+            "parameters": params,
             "jacobian": res["jacobian"][0], "svd": res["svd"][0],
             "radii": {k: metrics.gershgorin_radii(res[v][0])
                       for k, v in names.items()},

@@ -55,9 +55,9 @@ class Num:
 
     Parameters
     ----------
-    value : float
-        The value, full precision (kept in :attr:`value`); inf and NaN are
-        shown as such.
+    value : int or float
+        The value, full precision (kept in :attr:`value`, an ``int`` for an
+        integer, so that ``fmt="d"`` works); inf and NaN are shown as such.
     fmt : str
         A format spec, e.g. ``".3g"`` or ``".2e"``.
     unit : str, optional
@@ -68,7 +68,7 @@ class Num:
     TypeError
         If ``value`` is not a real number or ``fmt`` not a string.
     ValueError
-        If ``fmt`` is not a valid format spec for a float.
+        If ``fmt`` is not a valid format spec for the value.
     """
 
     def __init__(self, value, fmt=".3g", unit=""):
@@ -80,13 +80,15 @@ class Num:
                 value, (numbers.Real, np.floating, np.integer)):
             raise TypeError(f"value must be a real number, got "
                             f"{type(value).__name__}")
-        self.value = float(value)
+        integral = isinstance(value, (numbers.Integral, np.integer))
+        self.value = int(value) if integral else float(value)
         if not isinstance(fmt, str) or not isinstance(unit, str):
             raise TypeError("fmt and unit must be strings")
         try:
-            format(1.0, fmt)
+            format(self.value, fmt)
         except ValueError as exc:
-            raise ValueError(f"fmt {fmt!r} is not a float format: {exc}") from None
+            raise ValueError(f"fmt {fmt!r} is not a format for "
+                             f"{type(self.value).__name__}: {exc}") from None
         self.fmt, self.unit = fmt, unit
 
     def __str__(self):
@@ -154,6 +156,8 @@ def num(value, fmt=".3g", unit="") -> Num:
     62.8 rad/s
     >>> num(4.64e-09, ".1e")
     4.6e-9
+    >>> num(3660, "d")
+    3660
     """
     return Num(value, fmt, unit)
 

@@ -178,8 +178,9 @@ def placement_detail(detail, *, pmap=None, fig=None):
         fig = plt.figure(figsize=(3.6 * ncol + 1, 3.8))
     axes = fig.subplots(1, ncol, gridspec_kw={"width_ratios": [1, 1.6] +
                                               ([1.3] if pmap is not None else [])})
-    p = plants.gravimeter_parameters(la=la, ha=ha)
-    model = plants.gravimeter_model(la=la, ha=ha)
+    p = detail.get("parameters") or plants.gravimeter_parameters(la=la, ha=ha)
+    p = plants.gravimeter_parameters(**dict(p, la=la, ha=ha))
+    model = plants.gravimeter_model(**p)
     b, s = model.actuator_points, model.actuator_dirs
     ax = axes[0]
     ax.add_patch(Rectangle((-p["l"] / 2, -p["h"] / 2), p["l"], p["h"],
@@ -191,7 +192,7 @@ def placement_detail(detail, *, pmap=None, fig=None):
     ax.set_aspect("equal")
     ax.set_xlim(-p["l"] / 2 - p["deq"] - 0.15, max(p["l"] / 2, la) + 0.15)
     ax.set_ylim(-p["h"] / 2 - p["deq"] - 0.15, p["h"] / 2 + 0.6)
-    ax.set_title(f"$l_a$ = {la:.3g} m, $h_a$ = {ha:.3g} m",
+    ax.set_title(f"$l_a$ = {la:.3g} m, $h_a$ = {ha:.3g} m, $c$ = {p['c']:.3g} N/(m/s)",
                  fontsize=8)
     ax.set_xlabel(LABELS["x"])
     ax.set_ylabel(LABELS["y"])
@@ -205,7 +206,11 @@ def placement_detail(detail, *, pmap=None, fig=None):
                              rasterized=True)
         fig.colorbar(mesh, ax=ax, label="max Gershgorin radius [-]")
         ax.plot(la, ha, "*", color="C3", mec="w", ms=11)
-        ax.set_title("SVD: max Gershgorin radius", fontsize=8)
+        c_map = pmap.parameters["c"]
+        title = f"SVD: max Gershgorin radius\n(map computed for c = {c_map:.3g} N/(m/s)"
+        if not np.isclose(c_map, p["c"]):
+            title += f";\nnot for this geometry's c = {p['c']:.3g}"
+        ax.set_title(title + ")", fontsize=8)
         ax.set_xlabel(r"$l_a$ [m]")
         ax.set_ylabel(r"$h_a$ [m]")
         ax.grid(False)
@@ -216,8 +221,13 @@ def placement_detail(detail, *, pmap=None, fig=None):
 def explorer(pmap: "sweep.PlacementMap | None" = None):
     """Interactive view (ipywidgets sliders for ``la``, ``ha``, ``c``).
 
-    Shows :func:`placement_detail` for the chosen
-    geometry and, if ``pmap`` is given, marks it on the RGA-number maps.
+    Shows :func:`placement_detail` for the chosen geometry and damping and,
+    if ``pmap`` is given, marks the geometry on the SVD map. The map is
+    ``pmap``'s, computed once for its own damping ``pmap.parameters["c"]``
+    (a map takes seconds, a slider step must not): when the ``c`` slider
+    leaves that value, the map's title says for which ``c`` it was computed
+    (recompute it with :func:`decoupling.sweep.placement_map` and
+    ``c=...`` to see the map at another damping).
 
     Parameters
     ----------
@@ -244,9 +254,16 @@ def explorer(pmap: "sweep.PlacementMap | None" = None):
     import matplotlib.pyplot as plt
     from IPython.display import display
 
-    def show(la=sweep.NOMINAL[0], ha=sweep.NOMINAL[1], c=20.0):
+    base = dict(pmap.parameters) if pmap is not None else plants.gravimeter_parameters()
+    for key in ("la", "ha"):
+        base.pop(key)
+    c0 = base["c"]
+
+    def show(la=sweep.NOMINAL[0], ha=sweep.NOMINAL[1], c=c0):
         try:
-            detail = sweep.geometry_detail(la, ha, c=c)
+            detail = sweep.geometry_detail(
+                la, ha, fc=pmap.fc if pmap is not None else 10.0,
+                **dict(base, c=c))
         except ValueError as exc:
             print(exc)
             return
@@ -260,5 +277,5 @@ def explorer(pmap: "sweep.PlacementMap | None" = None):
                                step=0.025, description="la [m]"),
         ha=widgets.FloatSlider(value=sweep.NOMINAL[1], min=-0.85, max=0.85,
                                step=0.05, description="ha [m]"),
-        c=widgets.FloatLogSlider(value=20.0, base=10, min=0, max=3,
+        c=widgets.FloatLogSlider(value=c0, base=10, min=0, max=3,
                                  step=0.1, description="c [N/(m/s)]"))

@@ -19,6 +19,7 @@ from ._freqresp import freqresp
 from ._lti import transform
 from ._validate import (as_array, as_full_rank, as_names, as_positive,
                         as_square, as_statespace)
+from ._modal import mode_shapes, modal_damping, modal_decoupled_plant, modal_decoupling, modal_plant  # noqa: E501
 
 __all__ = [
     "real_approximation",
@@ -26,6 +27,7 @@ __all__ = [
     "fix_svd_signs",
     "jacobian_decoupled_plant",
     "svd_decoupled_plant",
+    "mode_shapes", "modal_decoupling", "modal_decoupled_plant", "modal_damping", "modal_plant",
 ]
 
 

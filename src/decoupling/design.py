@@ -12,6 +12,7 @@ from ._freqresp import freqresp
 from ._lti import transform
 from ._validate import (as_array, as_full_rank, as_names, as_positive,
                         as_square, as_statespace)
+from ._modal_design import lead_controller, modal_controller
 
 __all__ = [
     "diagonal_controller",
@@ -19,6 +20,7 @@ __all__ = [
     "jacobian_controller",
     "svd_controller",
     "close_loop",
+    "modal_controller", "lead_controller",
 ]
 
 

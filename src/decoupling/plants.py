@@ -637,3 +637,420 @@ def stewart_jacobian(**overrides) -> np.ndarray:
         See :func:`stewart_model`.
     """
     return stewart_model(**overrides).J_actuators
+
+
+# ----------------------------------------------------------------------
+# Second-order models and the later version's test model
+# ----------------------------------------------------------------------
+__all__ += ["MechanicalModel", "TEST_MODEL_PARAMETERS", "test_model"]
+
+
+def _symmetric(A, name):
+    """Raise ValueError if the square matrix ``A`` is not symmetric."""
+    scale = float(np.max(np.abs(A)))
+    if np.max(np.abs(A - A.T)) > 1e-10 * scale:
+        raise ValueError(f"{name} must be symmetric, got max |{name} - "
+                         f"{name}^T| = {np.max(np.abs(A - A.T)):.3g} "
+                         f"(max |{name}| = {scale:.3g})")
+
+
+def _names(names, n, field_name):
+    if isinstance(names, (str, bytes)) or not hasattr(names, "__len__"):
+        raise TypeError(f"{field_name} must be a sequence of {n} names, got "
+                        f"{type(names).__name__}")
+    names = tuple(names)
+    if not all(isinstance(v, str) for v in names):
+        raise TypeError(f"{field_name} must hold strings")
+    if len(names) != n:
+        raise ValueError(f"{field_name} must have {n} names, got {len(names)}")
+    if len(set(names)) != n:
+        raise ValueError(f"{field_name} must be unique, got {list(names)}")
+    return names
+
+
+@dataclass(frozen=True)
+class MechanicalModel:
+    """A linear mechanical system in second-order form, with ground motion.
+
+    ``M q'' + C (q' - E w') + K (q - E w) = Bq u`` with sensors
+    ``y = Cq (q - E w)`` (``derivative=0``, e.g. strut elongations),
+    ``y = Cq (q' - E w')`` (``derivative=1``) or ``y = Cq q''``
+    (``derivative=2``, accelerometers: absolute). ``w`` is the rigid motion
+    of the ground and ``E`` lifts it to the generalised coordinates (the
+    motion ``q = E w`` deforms no elastic element).
+
+    Parameters
+    ----------
+    M : ndarray, shape (n, n)
+        Mass matrix [kg, kg m^2]; symmetric positive definite.
+    K : ndarray, shape (n, n)
+        Stiffness matrix [N/m, N m/rad]; symmetric.
+    C : ndarray, shape (n, n)
+        Damping matrix [N/(m/s), N m/(rad/s)].
+    Bq : ndarray, shape (n, m)
+        Input matrix: generalised forces of the ``m`` actuators [-, m].
+    Cq : ndarray, shape (p, n)
+        Output matrix of the ``p`` sensors [-, m].
+    derivative : int
+        Which derivative of the coordinates the sensors measure: 0, 1 or 2.
+    ground : ndarray, shape (n, nw)
+        ``E``: coordinates moved by a unit rigid ground motion [-, m].
+    performance : tuple of int
+        Indices of the coordinates whose absolute accelerations are the
+        performance outputs of the disturbance plant.
+    input_names : tuple of str, length m
+    output_names : tuple of str, length p
+    dof_names : tuple of str, length n
+        Names of the coordinates (used for the state names).
+    ground_names : tuple of str, length nw
+        Names of the ground-acceleration inputs.
+    performance_names : tuple of str
+        Names of the performance outputs, one per entry of ``performance``.
+    name : str
+        Name of the state-space systems.
+
+    Raises
+    ------
+    ValueError
+        If a matrix has the wrong shape or NaN/inf, ``M`` is not symmetric
+        positive definite, ``K`` is not symmetric, ``derivative`` is not 0,
+        1 or 2, a performance index is out of range, or a name tuple has
+        the wrong length or repeated names.
+    TypeError
+        If a matrix is not real and numeric, ``derivative`` or a
+        performance index is not an integer, or a name is not a string.
+    """
+
+    M: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    Bq: np.ndarray
+    Cq: np.ndarray
+    derivative: int
+    ground: np.ndarray
+    performance: tuple
+    input_names: tuple
+    output_names: tuple
+    dof_names: tuple
+    ground_names: tuple
+    performance_names: tuple
+    name: str = "plant"
+
+    def __post_init__(self):
+        from ._validate import as_int
+
+        M = as_array(self.M, "M", ndim=2)
+        n = M.shape[0]
+        if M.shape != (n, n):
+            raise ValueError(f"M must be square, got shape {M.shape}")
+        _symmetric(M, "M")
+        if np.min(np.linalg.eigvalsh((M + M.T) / 2)) <= 0:
+            raise ValueError("M must be positive definite (every mass and "
+                             "inertia > 0)")
+        K = as_array(self.K, "K", shape=(n, n))
+        _symmetric(K, "K")
+        C = as_array(self.C, "C", shape=(n, n))
+        Bq = as_array(self.Bq, "Bq", ndim=2)
+        if Bq.shape[0] != n:
+            raise ValueError(f"Bq must have {n} rows (one per coordinate), "
+                             f"got shape {Bq.shape}")
+        Cq = as_array(self.Cq, "Cq", ndim=2)
+        if Cq.shape[1] != n:
+            raise ValueError(f"Cq must have {n} columns (one per coordinate), "
+                             f"got shape {Cq.shape}")
+        r = as_int(self.derivative, "derivative")
+        if r not in (0, 1, 2):
+            raise ValueError(f"derivative must be 0, 1 or 2, got {r}")
+        E = as_array(self.ground, "ground", ndim=2)
+        if E.shape[0] != n:
+            raise ValueError(f"ground must have {n} rows, got shape {E.shape}")
+        perf = tuple(as_int(i, "performance") for i in self.performance)
+        if not perf or any(i < 0 or i >= n for i in perf):
+            raise ValueError(f"performance must hold indices in [0, {n}), got "
+                             f"{list(perf)}")
+        if not isinstance(self.name, str):
+            raise TypeError(f"name must be a str, got {type(self.name).__name__}")
+        names = {
+            "input_names": _names(self.input_names, Bq.shape[1], "input_names"),
+            "output_names": _names(self.output_names, Cq.shape[0], "output_names"),
+            "dof_names": _names(self.dof_names, n, "dof_names"),
+            "ground_names": _names(self.ground_names, E.shape[1], "ground_names"),
+            "performance_names": _names(self.performance_names, len(perf),
+                                        "performance_names"),
+        }
+        for attr, val in [("M", M), ("K", K), ("C", C), ("Bq", Bq),
+                          ("Cq", Cq), ("ground", E)]:
+            val.setflags(write=False)
+            object.__setattr__(self, attr, val)
+        object.__setattr__(self, "derivative", r)
+        object.__setattr__(self, "performance", perf)
+        for attr, val in names.items():
+            object.__setattr__(self, attr, val)
+
+    @property
+    def ndof(self) -> int:
+        """Number of generalised coordinates ``n``."""
+        return self.M.shape[0]
+
+    @classmethod
+    def from_rigid_body(cls, model: RigidBodyModel) -> "MechanicalModel":
+        """The same plant as a :class:`RigidBodyModel`, in second-order form.
+
+        ``Bq = J_actuators^T``, ``Cq = J_sensors``, accelerometers
+        (``derivative=2``), ``E = I`` and every coordinate a performance
+        output (named ``model.dof_names``).
+
+        Parameters
+        ----------
+        model : RigidBodyModel
+
+        Returns
+        -------
+        MechanicalModel
+
+        Raises
+        ------
+        TypeError
+            If ``model`` is not a :class:`RigidBodyModel`.
+        """
+        if not isinstance(model, RigidBodyModel):
+            raise TypeError(f"model must be a RigidBodyModel, got "
+                            f"{type(model).__name__}")
+        n = model.ndof
+        return cls(M=model.M, K=model.K, C=model.C, Bq=model.J_actuators.T,
+                   Cq=model.J_sensors, derivative=2, ground=np.eye(n),
+                   performance=tuple(range(n)), input_names=model.input_names,
+                   output_names=model.output_names,
+                   dof_names=model.dof_names,
+                   ground_names=model.ground_names,
+                   performance_names=model.dof_names, name=model.name)
+
+    def with_(self, **changes) -> "MechanicalModel":
+        """Return a copy with some fields replaced (e.g. ``C``).
+
+        Parameters
+        ----------
+        **changes
+            New values of fields of :class:`MechanicalModel`.
+
+        Returns
+        -------
+        MechanicalModel
+
+        Raises
+        ------
+        TypeError
+            For an unknown field name; for bad values, as the constructor.
+        ValueError
+            For bad values, as the constructor.
+        """
+        return replace(self, **changes)
+
+    def statespace(self, disturbances: bool = False):
+        """The plant as a :class:`control.StateSpace` with named signals.
+
+        Parameters
+        ----------
+        disturbances : bool
+            False: actuators ``u`` -> sensors ``y``. True: inputs the ground
+            accelerations ``w''`` (``ground_names``) then the actuators;
+            outputs the absolute accelerations of the ``performance``
+            coordinates (``performance_names``) then the sensors (a sensor
+            whose name is also a performance name gets the suffix
+            ``"_meas"``).
+
+        Returns
+        -------
+        control.StateSpace
+            ``2 n`` states: the coordinates relative to the ground motion
+            ``q - E w`` and their velocities.
+
+        Raises
+        ------
+        TypeError
+            If ``disturbances`` is not a bool.
+        """
+        import control as ct
+
+        disturbances = as_bool(disturbances, "disturbances")
+        n, m = self.ndof, self.Bq.shape[1]
+        Minv = np.linalg.inv(self.M)
+        A = np.block([[np.zeros((n, n)), np.eye(n)],
+                      [-Minv @ self.K, -Minv @ self.C]])
+        Bu = np.vstack([np.zeros((n, m)), Minv @ self.Bq])
+        Cacc = A[n:]                                  # absolute q''
+        Dacc = Minv @ self.Bq
+        p = self.Cq.shape[0]
+        if self.derivative == 0:
+            Cy, Dy = np.hstack([self.Cq, np.zeros((p, n))]), np.zeros((p, m))
+        elif self.derivative == 1:
+            Cy, Dy = np.hstack([np.zeros((p, n)), self.Cq]), np.zeros((p, m))
+        else:
+            Cy, Dy = self.Cq @ Cacc, self.Cq @ Dacc
+        states = [f"r{q}" for q in self.dof_names] + \
+                 [f"v{q}" for q in self.dof_names]
+        if not disturbances:
+            return ct.ss(A, Bu, Cy, Dy, inputs=list(self.input_names),
+                         outputs=list(self.output_names), states=states,
+                         name=self.name)
+        nw = self.ground.shape[1]
+        Bw = np.vstack([np.zeros((n, nw)), -self.ground])
+        S = np.eye(n)[list(self.performance)]
+        Cout = np.vstack([S @ Cacc, Cy])
+        Dout = np.vstack([np.hstack([np.zeros((S.shape[0], nw)), S @ Dacc]),
+                          np.hstack([np.zeros((p, nw)), Dy])])
+        perf = list(self.performance_names)
+        sensors = [s + "_meas" if s in perf else s for s in self.output_names]
+        return ct.ss(A, np.hstack([Bw, Bu]), Cout, Dout,
+                     inputs=list(self.ground_names) + list(self.input_names),
+                     outputs=perf + sensors, states=states,
+                     name=self.name + "_d")
+
+
+#: Parameters of the later version's test model (its section "Test Model"):
+#: the gravimeter's body twice as tall, three struts with collocated
+#: elongation sensors. Lengths [m], masses [kg], inertia [kg m^2],
+#: stiffness [N/m], damping [N/(m/s)], frequency [Hz]. ``b`` (``None``:
+#: from ``l, h, la, ha``) are the struts' body points; ``mr, fr, cr,
+#: spurious_point, spurious_dir`` define the optional spurious resonance.
+TEST_MODEL_PARAMETERS = {
+    "l": 1.0,       # width of the body
+    "h": 3.4,       # height of the body
+    "la": 0.5,      # horizontal position of the vertical struts (l/2)
+    "ha": 1.7,      # vertical position of the horizontal strut (h/2)
+    "m": 400.0,     # total mass (body, plus the spurious mass if any)
+    "I": 115.0,     # inertia of the body about its centre of mass
+    "k": 15e3,      # strut stiffness (scalar or one per strut)
+    "c": 20.0,      # strut damping (scalar or one per strut)
+    "b": None,      # strut body points, shape (3, 2)
+    "mr": 5.0,      # spurious mass
+    "fr": 10.0,     # spurious resonance, kr = (2 pi fr)^2 mr
+    "cr": 10.0,     # damping of the spurious mass
+    "spurious_point": (0.0, 0.0),   # where its spring holds the body
+    "spurious_dir": (1.0, 0.0),     # direction in which it moves
+}
+
+
+def _per_strut(val, name, positive):
+    arr = as_array(val, name, ndim=(0, 1))
+    arr = np.broadcast_to(arr, (3,)) if arr.ndim == 0 else arr
+    if arr.shape != (3,):
+        raise ValueError(f"{name} must be a scalar or have 3 entries (one per "
+                         f"strut), got shape {arr.shape}")
+    if (positive and np.any(arr <= 0)) or np.any(arr < 0):
+        raise ValueError(f"{name} must be {'> 0' if positive else '>= 0'}, "
+                         f"got {arr.tolist()}")
+    return np.array(arr, dtype=float)
+
+
+def test_model(spurious: bool = False, **overrides) -> MechanicalModel:
+    """The later version's test model: a body on three collocated struts.
+
+    A rigid body (``l x h``, mass ``m``, inertia ``I``) on three struts,
+    each a spring ``k``, a damper ``c`` and a force actuator in parallel:
+    strut 1 horizontal at ``(-l/2, -ha)``, struts 2 and 3 vertical at
+    ``(-la, -h/2)`` and ``(la, -h/2)``; each strut measures its own
+    elongation ``L_i`` (collocated pairs), so ``Bq = J^T``, ``Cq = J``
+    (``J`` from :func:`decoupling.kinematics.jacobian`) and
+    ``M = diag(m, m, I)``, ``K = J^T diag(k) J``, ``C = J^T diag(c) J``.
+
+    With ``spurious=True`` a mass ``mr`` is taken out of the body (which
+    keeps ``m - mr``) and held by a spring ``kr = (2 pi fr)^2 mr`` and a
+    damper ``cr`` at the body point ``spurious_point``, free to move along
+    ``spurious_dir``: a fourth coordinate, the absolute displacement of
+    that mass along ``spurious_dir``, and a resonance near ``fr``. The
+    reference gives ``mr, fr, cr`` and the body mass; where the mass is
+    held is this package's choice (at the centre of mass, horizontally:
+    the total mass and inertia at low frequency are unchanged).
+
+    Parameters
+    ----------
+    spurious : bool
+        Add the spurious resonance.
+    **overrides
+        Any key of :data:`TEST_MODEL_PARAMETERS`: ``l, h, la, ha`` [m],
+        ``m, mr`` [kg], ``I`` [kg m^2], ``k`` [N/m] and ``c`` [N/(m/s)]
+        (scalars, or 3 values, one per strut: unequal ``c/k`` gives a
+        damping that is not a combination of ``M`` and ``K``), ``b``
+        (strut body points, shape (3, 2) [m]), ``fr`` [Hz], ``cr``
+        [N/(m/s)], ``spurious_point`` [m], ``spurious_dir`` [-].
+
+    Returns
+    -------
+    MechanicalModel
+        Inputs ``F1 F2 F3`` [N]; outputs ``L1 L2 L3`` [m] (``derivative=0``,
+        relative to the ground); coordinates ``x, y, Rz`` (and ``r``);
+        ground inputs ``Dwx Dwy Rwz`` [m/s^2, rad/s^2]; performance outputs
+        ``Ax Ay Arz``, the absolute accelerations of the body.
+
+    Raises
+    ------
+    TypeError
+        For an unknown parameter name or a non-numeric value, or if
+        ``spurious`` is not a bool.
+    ValueError
+        For a non-finite value, ``l, h, m, I, k, fr`` not positive, ``c,
+        cr`` negative, ``mr`` not in ``(0, m)`` (with ``spurious``), a
+        wrong shape of ``b`` or of a per-strut value, a zero
+        ``spurious_dir``, or struts that hold no rigid motion (``K``
+        singular is allowed: see :class:`MechanicalModel`).
+
+    Examples
+    --------
+    >>> model = test_model()
+    >>> G = model.statespace()
+    >>> G.ninputs, G.noutputs, G.nstates
+    (3, 3, 6)
+    """
+    from ._validate import as_real
+
+    spurious = as_bool(spurious, "spurious")
+    unknown = sorted(set(overrides) - set(TEST_MODEL_PARAMETERS))
+    if unknown:
+        raise TypeError(f"unknown test model parameter(s) {unknown}; known: "
+                        f"{sorted(TEST_MODEL_PARAMETERS)}")
+    p = dict(TEST_MODEL_PARAMETERS, **overrides)
+    l, h, m, I, fr = (as_positive(p[key], key) for key in ("l", "h", "m", "I", "fr"))
+    la, ha = as_real(p["la"], "la"), as_real(p["ha"], "ha")
+    k = _per_strut(p["k"], "k", positive=True)
+    c = _per_strut(p["c"], "c", positive=False)
+    if p["b"] is None:
+        b = np.array([[-l / 2, -ha], [-la, -h / 2], [la, -h / 2]])
+    else:
+        b = as_array(p["b"], "b", shape=(3, 2))
+    s = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 1.0]])
+    J = kinematics.jacobian(b, s)
+    names = dict(input_names=("F1", "F2", "F3"), output_names=("L1", "L2", "L3"),
+                 ground_names=("Dwx", "Dwy", "Rwz"),
+                 performance=(0, 1, 2), performance_names=("Ax", "Ay", "Arz"))
+    K3, C3 = J.T @ (k[:, None] * J), J.T @ (c[:, None] * J)
+    if not spurious:
+        return MechanicalModel(M=np.diag([m, m, I]), K=K3, C=C3, Bq=J.T, Cq=J,
+                               derivative=0, ground=np.eye(3),
+                               dof_names=("x", "y", "Rz"), name="test_model",
+                               **names)
+    mr = as_positive(p["mr"], "mr")
+    if mr >= m:
+        raise ValueError(f"mr must be smaller than the total mass m={m:g} kg, "
+                         f"got {mr:g}")
+    cr = as_nonnegative(p["cr"], "cr")
+    point = as_array(p["spurious_point"], "spurious_point", shape=(2,))
+    e = as_array(p["spurious_dir"], "spurious_dir", shape=(2,))
+    if np.linalg.norm(e) == 0:
+        raise ValueError("spurious_dir must not be zero")
+    e = e / np.linalg.norm(e)
+    kr = (2 * np.pi * fr) ** 2 * mr
+    lift = e @ kinematics.point_jacobian(point[None, :])   # body -> along e
+    D = np.append(-lift, 1.0)                               # spring elongation
+    pad = np.zeros((4, 4))
+    pad[:3, :3] = K3
+    K4 = pad + kr * np.outer(D, D)
+    pad = np.zeros((4, 4))
+    pad[:3, :3] = C3
+    C4 = pad + cr * np.outer(D, D)
+    return MechanicalModel(M=np.diag([m - mr, m - mr, I, mr]), K=K4, C=C4,
+                           Bq=np.vstack([J.T, np.zeros((1, 3))]),
+                           Cq=np.hstack([J, np.zeros((3, 1))]), derivative=0,
+                           ground=np.vstack([np.eye(3), lift]),
+                           dof_names=("x", "y", "Rz", "r"),
+                           name="test_model_spurious", **names)

@@ -43,11 +43,12 @@ def _square_symmetric(A, name, n=None):
         raise ValueError(f"{name} must be {n} x {n} to match M, got shape "
                          f"{A.shape}")
     scale = float(np.max(np.abs(A)))
-    asym = float(np.max(np.abs(A - A.T)))
-    if asym > 1e-10 * scale:
+    with np.errstate(over="ignore", invalid="ignore"):
+        asym = float(np.max(np.abs(A - A.T)))
+    if not asym <= 1e-10 * scale:
         raise ValueError(f"{name} must be symmetric, got max |{name} - "
                          f"{name}^T| = {asym:.3g} (max |{name}| = {scale:.3g})")
-    return (A + A.T) / 2
+    return A / 2 + A.T / 2
 
 
 def mode_shapes(M, K):
@@ -68,10 +69,13 @@ def mode_shapes(M, K):
     wn : ndarray, shape (n,)
         Natural frequencies [rad/s], ascending.
     Phi : ndarray, shape (n, n)
-        Mode shapes as columns; ``Phi^T M Phi = I``, ``Phi^T K Phi =
-        diag(wn^2)``; signs as in the module notes. For a repeated
-        frequency, the columns are one orthonormal basis (in the ``M``
-        inner product) of its eigenspace.
+        Mode shapes as columns, mass-normalised: ``Phi^T M Phi = I`` (the
+        modal masses are 1) and ``Phi^T K Phi = diag(wn^2)``. Sign: in
+        each column the entry of largest magnitude is positive (the first
+        such entry on a tie within ``1e-9``), the rule of
+        :func:`decoupling.decouple.fix_svd_signs`. For a repeated
+        frequency, the columns are one ``M``-orthonormal basis of its
+        eigenspace.
 
     Raises
     ------
@@ -94,19 +98,32 @@ def mode_shapes(M, K):
     M = _square_symmetric(M, "M")
     n = M.shape[0]
     K = _square_symmetric(K, "K", n)
+    # work on M / max|M| and K / max|K|: eigh neither overflows nor
+    # underflows for huge or tiny units; lam = (sK / sM) lam'
+    sM = float(np.max(np.abs(M)))
+    sK = float(np.max(np.abs(K)))
+    Mn = M / sM if sM > 0 else M
+    Kn = K / sK if sK > 0 else K
     try:
-        scipy.linalg.cholesky(M)
+        scipy.linalg.cholesky(Mn)
+        lam, Phi = scipy.linalg.eigh(Kn, Mn)
     except np.linalg.LinAlgError:
         raise ValueError("M must be positive definite (every mass and inertia "
-                         f"> 0); its smallest eigenvalue is "
-                         f"{np.linalg.eigvalsh(M).min():.3g}") from None
-    lam, Phi = scipy.linalg.eigh(K, M)
+                         "> 0); its smallest eigenvalue is "
+                         f"{np.linalg.eigvalsh(Mn).min() * sM:.3g}") from None
     # K semi-definite: eigenvalues within rounding of 0 are rigid-body modes
-    tol = 1e-10 * max(float(np.max(np.abs(lam))), 0.0) + np.finfo(float).tiny
+    tol = 1e-10 * float(np.max(np.abs(lam)))
     if lam[0] < -tol:
         raise ValueError(f"K must be positive semi-definite: (K, M) has the "
-                         f"negative eigenvalue {lam[0]:.3g} [rad^2/s^2]")
-    wn = np.sqrt(np.clip(lam, 0.0, None))
+                         f"negative eigenvalue {lam[0] * sK / sM:.3g} "
+                         "[rad^2/s^2]")
+    with np.errstate(over="ignore", invalid="ignore"):
+        wn = np.sqrt(np.clip(lam, 0.0, None) * (sK / sM if sK > 0 else 0.0))
+        Phi = Phi / np.sqrt(sM)                 # Phi^T M Phi = I
+    if not (np.all(np.isfinite(wn)) and np.all(np.isfinite(Phi))):
+        raise ValueError(f"the natural frequencies or mode shapes overflow "
+                         f"float64 (max |K| = {sK:.3g}, max |M| = {sM:.3g}): "
+                         "use other units")
     for i in range(n):
         col = Phi[:, i]
         mag = np.abs(col)
@@ -116,7 +133,7 @@ def mode_shapes(M, K):
     return wn, Phi
 
 
-def _full_row_rank(A, name, who, verb, wn):
+def _full_row_rank(A, name, formula, who, verb, wn):
     """Raise ValueError unless ``A`` (one row per mode) has full row rank."""
     k, c = A.shape
     U, sv, _ = np.linalg.svd(A)
@@ -129,7 +146,8 @@ def _full_row_rank(A, name, who, verb, wn):
     hz = ", ".join(f"{w / (2 * np.pi):.4g}" for w in wn[modes])
     v = np.where(np.abs(v) < 5e-4, 0.0, v)          # no '-0.' in messages
     raise ValueError(
-        f"{name} does not have full rank {k} (rank {rank} with {c} {who}s): "
+        f"{name} = {formula} does not have full rank {k} (rank {rank} with "
+        f"{c} {who}s): "
         f"no {who} {verb} the combination "
         f"{np.array2string(v, precision=3, suppress_small=True)} of the modes "
         f"{modes.tolist()} (0-based; {hz} Hz); modal decoupling needs as many "
@@ -177,7 +195,9 @@ def modal_decoupling(M, K, Bq, Cq, *, modes=None):
     -------
     Tin : ndarray, shape (m, k)
         ``Bm^-1`` (the pseudo-inverse if ``m > k``: ``Bm Tin = I``), with
-        the modal input matrix ``Bm = mu^-1 Phi^T Bq``, shape (k, m).
+        the modal input matrix ``Bm = mu^-1 Phi^T Bq``, shape (k, m);
+        ``Phi`` from :func:`mode_shapes` (mass-normalised, so ``mu = I``;
+        its sign convention fixes the signs of ``Tin`` and ``Tout``).
     Tout : ndarray, shape (k, p)
         ``Cm^-1`` (the pseudo-inverse if ``p > k``: ``Tout Cm = I``), with
         the modal output matrix ``Cm = Cq Phi``, shape (p, k).
@@ -228,8 +248,8 @@ def modal_decoupling(M, K, Bq, Cq, *, modes=None):
     mu = np.einsum("ik,ij,jk->k", Phi, as_array(M, "M"), Phi)    # 1 here
     Bm = (Phi.T @ Bq) / mu[:, None]
     Cm = Cq @ Phi
-    _full_row_rank(Bm, "Bm", "actuator", "excites", wn)
-    _full_row_rank(Cm.T, "Cm", "sensor", "sees", wn)
+    _full_row_rank(Bm, "Bm", "mu^-1 Phi^T Bq", "actuator", "excites", wn)
+    _full_row_rank(Cm.T, "Cm", "Cq Phi", "sensor", "sees", wn)
     return np.linalg.pinv(Bm), np.linalg.pinv(Cm), wn
 
 
@@ -313,7 +333,7 @@ def modal_plant(wn, zeta, *, derivative=0, inputs=None, outputs=None):
     Examples
     --------
     >>> P = modal_plant([2.0], 0.1)
-    >>> float(P.dcgain())
+    >>> round(float(P.dcgain()), 12)                 # 1 / w^2
     0.25
     """
     import control as ct

@@ -926,7 +926,7 @@ TEST_MODEL_PARAMETERS = {
     "mr": 5.0,      # spurious mass
     "fr": 10.0,     # spurious resonance, kr = (2 pi fr)^2 mr
     "cr": 10.0,     # damping of the spurious mass
-    "spurious_point": (0.0, 0.0),   # where its spring holds the body
+    "spurious_point": None,         # where its spring holds the body (0, h/2)
     "spurious_dir": (1.0, 0.0),     # direction in which it moves
 }
 
@@ -955,13 +955,17 @@ def test_model(spurious: bool = False, **overrides) -> MechanicalModel:
     ``M = diag(m, m, I)``, ``K = J^T diag(k) J``, ``C = J^T diag(c) J``.
 
     With ``spurious=True`` a mass ``mr`` is taken out of the body (which
-    keeps ``m - mr``) and held by a spring ``kr = (2 pi fr)^2 mr`` and a
-    damper ``cr`` at the body point ``spurious_point``, free to move along
-    ``spurious_dir``: a fourth coordinate, the absolute displacement of
-    that mass along ``spurious_dir``, and a resonance near ``fr``. The
-    reference gives ``mr, fr, cr`` and the body mass; where the mass is
-    held is this package's choice (at the centre of mass, horizontally:
-    the total mass and inertia at low frequency are unchanged).
+    keeps ``m - mr`` and its inertia ``I``) and held by a spring
+    ``kr = (2 pi fr)^2 mr`` and a damper ``cr`` at the body point
+    ``spurious_point``, free to move along ``spurious_dir``: a fourth
+    coordinate, the absolute displacement of that mass along
+    ``spurious_dir``. The reference gives ``mr, fr, cr`` and the body
+    mass; where the mass is held is this package's choice (its drawing is
+    not available): at the top of the body, ``(0, h/2)``, moving
+    horizontally. As in the reference's plot, that shifts the third
+    (mostly rotation) mode a little (3.47 to 3.30 Hz), leaves the vertical
+    mode and adds a resonance just above ``fr`` (10.7 Hz: the mass also
+    rocks the body).
 
     Parameters
     ----------
@@ -973,7 +977,8 @@ def test_model(spurious: bool = False, **overrides) -> MechanicalModel:
         (scalars, or 3 values, one per strut: unequal ``c/k`` gives a
         damping that is not a combination of ``M`` and ``K``), ``b``
         (strut body points, shape (3, 2) [m]), ``fr`` [Hz], ``cr``
-        [N/(m/s)], ``spurious_point`` [m], ``spurious_dir`` [-].
+        [N/(m/s)], ``spurious_point`` [m] (``None``: ``(0, h/2)``),
+        ``spurious_dir`` [-].
 
     Returns
     -------
@@ -991,9 +996,8 @@ def test_model(spurious: bool = False, **overrides) -> MechanicalModel:
     ValueError
         For a non-finite value, ``l, h, m, I, k, fr`` not positive, ``c,
         cr`` negative, ``mr`` not in ``(0, m)`` (with ``spurious``), a
-        wrong shape of ``b`` or of a per-strut value, a zero
-        ``spurious_dir``, or struts that hold no rigid motion (``K``
-        singular is allowed: see :class:`MechanicalModel`).
+        wrong shape of ``b``, of a per-strut value or of
+        ``spurious_point``/``spurious_dir``, or a zero ``spurious_dir``.
 
     Examples
     --------
@@ -1034,7 +1038,8 @@ def test_model(spurious: bool = False, **overrides) -> MechanicalModel:
         raise ValueError(f"mr must be smaller than the total mass m={m:g} kg, "
                          f"got {mr:g}")
     cr = as_nonnegative(p["cr"], "cr")
-    point = as_array(p["spurious_point"], "spurious_point", shape=(2,))
+    point = np.array([0.0, h / 2]) if p["spurious_point"] is None else \
+        as_array(p["spurious_point"], "spurious_point", shape=(2,))
     e = as_array(p["spurious_dir"], "spurious_dir", shape=(2,))
     if np.linalg.norm(e) == 0:
         raise ValueError("spurious_dir must not be zero")

@@ -8,6 +8,8 @@ Modules
 - ``metrics``: Gershgorin radii, RGA, RGA-number (vectorised over frequency)
 - ``design``: diagonal controllers and closed loops
 - ``study``: the whole Jacobian-vs-SVD comparison of a plant in one call
+- ``strategies``: Jacobian, modal and SVD decoupling side by side, and their
+  robustness to a wrong model
 - ``sweep``: decoupling quality of the gravimeter over actuator positions
 - ``analytic``: sympy derivations of the gravimeter (report section 2),
   imported on first use, so that ``import decoupling`` does not load sympy
@@ -20,11 +22,11 @@ Modules
 and matplotlib are imported by the functions that need them.
 """
 from . import (decouple, design, identify, kinematics, metrics, plants, plots,
-               schematics, study, sweep)
+               schematics, strategies, study, sweep)
 from ._freqresp import evalfr, freqresp
 
 __all__ = ["plants", "kinematics", "decouple", "metrics", "design", "study",
-           "sweep", "identify", "analytic", "plots", "schematics", "freqresp",
+           "strategies", "sweep", "identify", "analytic", "plots", "schematics", "freqresp",
            "evalfr"]
 __version__ = "0.1.0"
 

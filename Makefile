@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: book test lab bench clean
+.PHONY: book test lab bench timings clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -35,6 +35,10 @@ lab: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_freqresp.py
 	$(BIN)/python benchmarks/bench_identify.py
+
+## timings: build and test times, per notebook (tools/timings.py)
+timings: $(STAMP)
+	$(BIN)/python tools/timings.py
 
 clean:
 	rm -rf _build

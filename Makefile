@@ -16,11 +16,12 @@ $(STAMP): requirements.txt pyproject.toml
 book: $(STAMP)
 	$(BIN)/jupyter-book build . --builder html -W --keep-going
 
-## test: unit tests (with the browser test of the built site), then every
+## test: unit tests and doctests of src/ (with the browser test of the built
+## site and the notebooks run by papermill), then every
 ## notebook of book/ under nbval; builds the site first if it is missing
 test: $(STAMP)
 	test -f _build/html/index.html || $(MAKE) book
-	$(BIN)/python -m pytest tests
+	$(BIN)/python -m pytest -p no:cacheprovider
 	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book
 
 ## lab: open the notebooks interactively in JupyterLab, with jupyterlab-myst

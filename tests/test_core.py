@@ -66,9 +66,13 @@ def test_rga_bad_input(bad, exc):
 
 
 def test_gershgorin_zero_diagonal_names_index():
+    # issue 15: in a stack, NaN where undefined (with a warning naming it)
     H = np.stack([np.eye(2), np.array([[0.0, 1.0], [1.0, 1.0]])])
-    with pytest.raises(ValueError, match=r"index \(1, 0\)"):
-        metrics.gershgorin_radii(H)
+    with pytest.warns(RuntimeWarning, match=r"index \(1, 0\)"):
+        z = metrics.gershgorin_radii(H)
+    assert_allclose(z, [[0.0, 0.0], [np.nan, 1.0]])
+    with pytest.raises(ValueError, match=r"index \(0,\)"):
+        metrics.gershgorin_radii(H[1])
 
 
 # --------------------------------------------------------------- decouple

@@ -226,9 +226,11 @@ def test_metrics_vectorised_equal_per_frequency_loop():
 
 def test_rga_singular_in_batch_names_index():
     H = np.stack([np.eye(3), np.eye(3)] * 2).astype(complex)
+    # issue 15: NaN at the singular index, with a warning naming it
     H[2] = [[1, 2, 0], [2, 4, 0], [0, 0, 1]]          # exactly singular
-    with pytest.raises(ValueError, match=r"index \(2,\)"):
-        metrics.rga(H)
+    with pytest.warns(RuntimeWarning, match=r"index \(2,\)"):
+        L = metrics.rga(H)
+    assert np.all(np.isnan(L[2])) and np.allclose(L[[0, 1, 3]], np.eye(3))
     H[2] = [[1, 2, 0], [2, 4 + 1e-15, 0], [0, 0, 1]]  # singular to precision
-    with pytest.raises(ValueError, match=r"index \(2,\)"):
+    with pytest.warns(RuntimeWarning, match=r"index \(2,\)"):
         metrics.rga(H)

@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _frd
 from ._validate import as_frequencies, as_statespace
 
 __all__ = ["freqresp", "evalfr", "MODAL_COND_LIMIT", "lightly_damped_system"]
@@ -113,6 +114,8 @@ def freqresp(G, omega, *, method: str = "auto") -> np.ndarray:
     >>> freqresp(ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), [0.0]).shape
     (1, 1, 1)
     """
+    if _frd.is_frd(G):                     # measured data: see _frd.py
+        return _frd.response(G, omega)
     G = as_statespace(G)
     w = as_frequencies(omega)
     if not isinstance(method, str) or method not in _METHODS:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["transform", "names"]
+__all__ = ["transform", "names", "response_at", "frequency_name"]
 
 
 def names(G):
@@ -11,13 +11,49 @@ def names(G):
     return list(G.input_labels), list(G.output_labels)
 
 
+def frequency_name(G) -> str:
+    """How to write the response at ``w`` of ``G`` in a message."""
+    dt = getattr(G, "dt", 0)
+    return "G(e^{j wc T})" if dt not in (0, None) else "G(j wc)"
+
+
+def response_at(G, w, *, name="G", arg="wc"):
+    """Finite response of ``G`` at one angular frequency ``w`` [rad/s], (p, m).
+
+    :func:`decoupling.freqresp` (or, for an FRD, its data) at ``w``; a
+    response that is not finite (``w`` on a pole, where ``freqresp`` may
+    return inf with a warning) raises a :class:`ValueError` naming ``arg``.
+
+    Raises
+    ------
+    ValueError
+        If ``G`` has a pole at ``j w`` (or ``e^{j w T}``), or as
+        :func:`decoupling.freqresp`.
+    """
+    import warnings
+
+    from ._freqresp import freqresp
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        H = freqresp(G, w)[0]
+    if not np.all(np.isfinite(H)):
+        raise ValueError(f"{arg}={w:g} rad/s is a pole of {name}: "
+                         f"{frequency_name(G).replace('G', name, 1)} is not "
+                         "finite; choose another frequency")
+    for item in caught:
+        warnings.warn(item.message, item.category, stacklevel=3)
+    return H
+
+
 def transform(G, Tout=None, Tin=None, *, inputs=None, outputs=None, name=None):
     """Return the system ``Tout @ G @ Tin`` for constant matrices.
 
     Parameters
     ----------
-    G : control.StateSpace
-        System with ``p`` outputs and ``m`` inputs.
+    G : control.StateSpace or control.FrequencyResponseData
+        System with ``p`` outputs and ``m`` inputs (continuous or discrete
+        time).
     Tout : ndarray, shape (q, p), optional
         Output transformation (identity if omitted).
     Tin : ndarray, shape (m, r), optional
@@ -28,26 +64,40 @@ def transform(G, Tout=None, Tin=None, *, inputs=None, outputs=None, name=None):
 
     Returns
     -------
-    control.StateSpace
-        Same states as ``G``.
+    control.StateSpace or control.FrequencyResponseData
+        Same states (state space) or frequencies (FRD) and sampling time
+        as ``G``.
     """
     import control as ct
 
-    A, B, C, D = G.A, G.B, G.C, G.D
     if Tin is not None:
         Tin = np.asarray(Tin, float)
         if Tin.ndim != 2 or Tin.shape[0] != G.ninputs:
             raise ValueError(f"Tin must have shape ({G.ninputs}, r), got {Tin.shape}")
-        B, D = B @ Tin, D @ Tin
     if Tout is not None:
         Tout = np.asarray(Tout, float)
         if Tout.ndim != 2 or Tout.shape[1] != G.noutputs:
             raise ValueError(f"Tout must have shape (q, {G.noutputs}), got {Tout.shape}")
-        C, D = Tout @ C, Tout @ D
+    q = G.noutputs if Tout is None else Tout.shape[0]
+    r = G.ninputs if Tin is None else Tin.shape[1]
     if inputs is None:
-        inputs = list(G.input_labels) if Tin is None else [f"u[{i}]" for i in range(B.shape[1])]
+        inputs = list(G.input_labels) if Tin is None else [f"u[{i}]" for i in range(r)]
     if outputs is None:
-        outputs = list(G.output_labels) if Tout is None else [f"y[{i}]" for i in range(C.shape[0])]
+        outputs = list(G.output_labels) if Tout is None else [f"y[{i}]" for i in range(q)]
     kw = {} if name is None else {"name": name}
-    return ct.ss(A, B, C, D, inputs=list(inputs), outputs=list(outputs),
+    if isinstance(G, ct.FrequencyResponseData):
+        from ._frd import data, make
+
+        w, H = data(G)
+        if Tin is not None:
+            H = H @ Tin
+        if Tout is not None:
+            H = Tout @ H
+        return make(H, w, inputs=inputs, outputs=outputs, dt=G.dt, name=name)
+    A, B, C, D = G.A, G.B, G.C, G.D
+    if Tin is not None:
+        B, D = B @ Tin, D @ Tin
+    if Tout is not None:
+        C, D = Tout @ C, Tout @ D
+    return ct.ss(A, B, C, D, G.dt, inputs=list(inputs), outputs=list(outputs),
                  states=list(G.state_labels), **kw)

@@ -23,6 +23,7 @@ __all__ = [
     "as_int",
     "as_names",
     "as_full_rank",
+    "as_system",
 ]
 
 
@@ -356,3 +357,91 @@ def as_full_rank(J, name: str, *, rows: str = "strut") -> np.ndarray:
             msg += f"; {rows}s (rows, 0-based) {dep} are linearly dependent"
         raise ValueError(msg)
     return J
+
+
+def as_system(G, name: str = "G", *, frd: bool = True, discrete: bool = True):
+    """Check that ``G`` is a plant: state space, transfer function or FRD.
+
+    Transfer functions are converted to state space; a
+    :class:`control.FrequencyResponseData` (a measured FRF, ``omega`` in
+    rad/s) is returned as it is, after its data and frequencies are checked.
+
+    Parameters
+    ----------
+    G : control.StateSpace, control.TransferFunction or control.FrequencyResponseData
+        The system.
+    name : str
+        Argument name for the messages.
+    frd : bool
+        Accept a :class:`control.FrequencyResponseData`.
+    discrete : bool
+        Accept a discrete-time system (``dt > 0`` in seconds).
+
+    Returns
+    -------
+    control.StateSpace or control.FrequencyResponseData
+
+    Raises
+    ------
+    TypeError
+        If ``G`` is not a python-control LTI system (or is an FRD where
+        ``frd`` is False).
+    ValueError
+        If ``G`` is discrete-time where ``discrete`` is False, has an
+        unspecified sampling time (``dt=True``), NaN/inf in its matrices or
+        data, or (FRD) frequencies that are negative, not finite or repeated.
+    """
+    import control as ct
+
+    if isinstance(G, ct.FrequencyResponseData):
+        if not frd:
+            raise TypeError(f"{name} must be a control.StateSpace (a model); "
+                            f"got a control.FrequencyResponseData (measured "
+                            f"data)")
+        return _check_frd(G, name)
+    if isinstance(G, ct.TransferFunction):
+        G = ct.ss(G)
+    if not isinstance(G, ct.StateSpace):
+        what = ("control.StateSpace, TransferFunction or FrequencyResponseData"
+                if frd else "control.StateSpace or TransferFunction")
+        raise TypeError(f"{name} must be a {what}, got {_describe(G)}")
+    if G.dt is True:
+        raise ValueError(f"{name} is discrete-time with an unspecified sampling "
+                         f"time (dt=True): give dt in seconds, e.g. "
+                         f"control.ss(A, B, C, D, dt=0.001)")
+    if G.dt not in (0, None) and not discrete:
+        raise ValueError(f"{name} must be continuous-time, got dt={G.dt}")
+    for part in ("A", "B", "C", "D"):
+        if not np.all(np.isfinite(getattr(G, part))):
+            raise ValueError(f"{name}.{part} contains NaN or inf")
+    return G
+
+
+def _check_frd(G, name: str = "G"):
+    """Check the data and frequencies of an FRD and return it unchanged.
+
+    Raises
+    ------
+    ValueError
+        If the data hold NaN/inf (the message gives the first frequency
+        where), or the frequencies are not finite, negative, or repeated.
+    """
+    w = np.asarray(G.omega, dtype=float)
+    H = np.asarray(G.frdata)
+    if w.ndim != 1 or w.size == 0:
+        raise ValueError(f"{name} (an FRD) must have at least one frequency, "
+                         f"got omega of shape {w.shape}")
+    if not np.all(np.isfinite(w)) or np.any(w < 0):
+        raise ValueError(f"{name}.omega must be finite non-negative angular "
+                         f"frequencies [rad/s], got min {np.min(w):g}, "
+                         f"max {np.max(w):g}")
+    ws = np.sort(w)
+    if np.any(np.diff(ws) == 0):
+        dup = ws[1:][np.diff(ws) == 0]
+        raise ValueError(f"{name}.omega holds repeated frequencies "
+                         f"{dup[:3].tolist()} rad/s: average or drop them")
+    bad = ~np.all(np.isfinite(H), axis=(0, 1))
+    if np.any(bad):
+        raise ValueError(f"{name} (an FRD) has NaN or inf data, first at "
+                         f"omega = {w[np.argmax(bad)]:.6g} rad/s")
+    return G

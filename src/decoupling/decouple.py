@@ -15,10 +15,9 @@ import warnings
 
 import numpy as np
 
-from ._freqresp import freqresp
-from ._lti import transform
-from ._validate import (as_array, as_full_rank, as_names, as_positive,
-                        as_square, as_statespace)
+from ._lti import frequency_name, response_at, transform
+from ._validate import (SINGULAR_COND, as_array, as_full_rank, as_names,
+                        as_nonnegative, as_square, as_system)
 
 __all__ = [
     "real_approximation",
@@ -43,7 +42,10 @@ def real_approximation(H) -> np.ndarray:
         D  = pinv(real(H' * H));
         H1 = pinv(D * real(H' * diag(exp(j*angle(diag(H*D*H.'))/2))));
 
-    ``H.'`` is the plain (non-conjugate) transpose.
+    ``H.'`` is the plain (non-conjugate) transpose. Each output (row ``i``)
+    is turned by the phase ``phi_i = angle((H D H.')_ii) / 2``, and ``H1``
+    is the real part of the turned ``H`` plus a least-squares correction
+    for its imaginary part.
 
     Parameters
     ----------
@@ -60,38 +62,74 @@ def real_approximation(H) -> np.ndarray:
         If ``H`` is not numeric.
     ValueError
         If ``H`` is not 2-D, has NaN/inf, has fewer rows than columns, or
-        ``real(H^H H)`` is singular (``H`` has no full column rank up to a
-        phase), in which case the approximation is not unique.
+        has no full column rank: its singular values ``sigma`` have
+        ``sigma_min <= sigma_max / 1e12`` (the rank test of the Jacobians,
+        :data:`decoupling._validate.SINGULAR_COND`), or its output-aligned
+        real part has no full column rank (``H`` is then far from real up
+        to a phase per output), in which case the approximation is not
+        unique.
 
-    Warns
+    Notes
     -----
-    RuntimeWarning
-        If ``real(H^H H)`` is ill-conditioned (condition number > 1e10).
+    The MATLAB formula squares the condition number of ``H`` (it inverts
+    ``real(H^H H)``): a plant with mixed-unit sensors, ``cond(H) = 1e8``,
+    has ``cond(real(H^H H)) = 1e16`` and loses every digit. Here nothing is
+    squared. With ``S = [Re H; Im H] = [Q_a; Q_b] R`` (QR, ``2p x m``) and
+    its orthogonal complement ``[P_a; P_b]``:
+
+    - ``(H D H.')_ii = sum_k Y_ik^2 = -sum_k Z_ik^2`` with
+      ``Y = Q_a + j Q_b`` and ``Z = P_a + j P_b`` (the rows of the full
+      orthogonal factor are orthonormal); the smaller of the two rows is
+      used, so that a row of high leverage does not cancel ``1 - 1``;
+    - with the turned ``H' = diag(exp(-j phi)) H`` and ``Y'`` likewise,
+      ``H1 = Re H' + pinv(Re Y')^T (Im Y')^T Im H'``, the MATLAB formula
+      rewritten; ``Re H'`` comes from the data row by row, and the
+      correction is small when ``H`` is nearly real up to its phases.
+
+    Columns are first scaled by powers of two (the result is
+    column-scaling equivariant, and exactly so in floating point). Against
+    a 60-digit mpmath evaluation of the MATLAB formula: ``H`` exactly real
+    up to row phases gives ``H1`` to ``1e-16`` per row whatever the
+    scaling; nearly real ``H`` with rows scaled over 5 / 8 decades gives
+    ``1e-12`` / ``5e-10`` per row (the MATLAB formula: ``3e-7`` / ``8e-5``).
     """
     H = as_array(H, "H", ndim=2, allow_complex=True).astype(complex)
     p, m = H.shape
     if p < m:
         raise ValueError(f"H must have at least as many rows as columns, got "
                          f"shape {H.shape}")
-    # H1(a H) = a H1(H) for a > 0: work on H / max|H| so that huge or tiny
-    # magnitudes neither overflow nor underflow in H^H H
-    scale = float(np.max(np.abs(H)))
-    if scale == 0:
+    # H1(H E) = H1(H) E for a diagonal E > 0: equilibrate the columns by
+    # powers of two (exact), which also keeps huge or tiny magnitudes
+    # inside the float range
+    colmax = np.abs(H).max(axis=0)
+    if not np.any(colmax > 0):
         raise ValueError("H is zero: its real approximation is not unique")
-    H = H / scale
-    R = np.real(H.conj().T @ H)
-    cond = np.linalg.cond(R)
-    if not np.isfinite(cond) or cond > 1e14:
-        raise ValueError(f"real(H^H H) is singular (condition number {cond:.3g}); "
-                         "H has no full column rank and its real approximation "
-                         "is not unique")
-    if cond > 1e10:
-        warnings.warn(f"real(H^H H) is ill-conditioned (condition number "
-                      f"{cond:.3g}): the real approximation is inaccurate",
-                      RuntimeWarning, stacklevel=2)
-    D = np.linalg.pinv(R)
-    phase = np.exp(1j * np.angle(np.diag(H @ D @ H.T)) / 2)
-    return scale * np.linalg.pinv(D @ np.real(H.conj().T @ np.diag(phase)))
+    E = np.exp2(-np.round(np.log2(np.where(colmax > 0, colmax, 1.0))))
+    Hs = H * E
+    # rank: on the singular values of H itself (one power-of-two scale)
+    sv = np.linalg.svd(H * np.exp2(-np.round(np.log2(colmax.max()))),
+                       compute_uv=False)
+    if not sv[-1] > sv[0] / SINGULAR_COND:
+        raise ValueError(f"H is singular: it has no full column rank (its "
+                         f"smallest singular value is {sv[-1] / sv[0]:.2g} "
+                         f"of its largest, limit {1 / SINGULAR_COND:g}); its "
+                         "real approximation is not unique")
+    Qf, _ = np.linalg.qr(np.vstack([Hs.real, Hs.imag]), mode="complete")
+    Y = Qf[:p, :m] + 1j * Qf[p:, :m]
+    Z = Qf[:p, m:] + 1j * Qf[p:, m:]
+    use_z = np.sum(np.abs(Z) ** 2, axis=1) < np.sum(np.abs(Y) ** 2, axis=1)
+    q = np.where(use_z, -np.sum(Z * Z, axis=1), np.sum(Y * Y, axis=1))
+    turn = np.exp(-0.5j * np.angle(q))[:, None]
+    Ht, Yt = turn * Hs, turn * Y
+    W, c, Vt = np.linalg.svd(Yt.real, full_matrices=False)
+    if not c[-1] > 1e-8:
+        raise ValueError(f"H is singular up to its output phases: the real part "
+                         f"of H turned by its output phases has no full column "
+                         f"rank (cosine {c[-1]:.2g} between Re and the "
+                         f"column space); H is far from real up to a phase "
+                         "per output and its real approximation is not unique")
+    H1 = Ht.real + ((W / c) @ Vt) @ (Yt.imag.T @ Ht.imag)
+    return H1 / E
 
 
 def _check_invertible(A, name):
@@ -150,10 +188,14 @@ def svd_decoupling(G, wc):
 
     Parameters
     ----------
-    G : control.StateSpace
-        Plant with ``p >= m``.
+    G : control.StateSpace, control.TransferFunction or control.FrequencyResponseData
+        Plant with ``p >= m``: a model (continuous time, or discrete time
+        with ``dt > 0`` [s], where ``G(e^{j wc dt})`` is used), or measured
+        data (an FRD: its value at ``wc``, measured or interpolated where
+        the data are smooth; see :mod:`decoupling._frd`).
     wc : float
-        Decoupling frequency [rad/s] (> 0).
+        Decoupling frequency [rad/s], >= 0. ``wc = 0`` (static decoupling,
+        ``G(0)`` is real) needs a finite ``G(0)``.
 
     Returns
     -------
@@ -168,12 +210,17 @@ def svd_decoupling(G, wc):
     Raises
     ------
     TypeError
-        If ``G`` is not an LTI system or ``wc`` is not a real number.
+        If ``G`` is not an LTI system or FRD, or ``wc`` is not a real
+        number.
     ValueError
-        If ``G`` is discrete-time, has NaN/inf in its matrices or fewer
-        outputs than inputs, ``wc`` is not positive and finite, ``j wc`` is
-        a pole of ``G`` (see :func:`decoupling.freqresp`), or ``G(j wc)``
-        has no unique real approximation (see :func:`real_approximation`).
+        If ``G`` has NaN/inf in its matrices (or data) or fewer outputs than
+        inputs, ``wc`` is negative or not finite, ``wc`` is a pole of ``G``
+        (``G(j wc)`` is not finite), lies past the Nyquist frequency of a
+        discrete ``G`` (see :func:`decoupling.freqresp`) or between
+        measured frequencies where an FRD is not smooth, or ``G(j wc)`` has
+        no unique real approximation: it is zero, or singular (smallest
+        singular value below ``1e-12`` of the largest; see
+        :func:`real_approximation`).
 
     Warns
     -----
@@ -185,17 +232,19 @@ def svd_decoupling(G, wc):
         dominant at ``wc`` itself (largest Gershgorin radius above
         :data:`WEAK_RADIUS`): this happens when ``G(j wc)`` is nearly
         singular, since the part of ``G(j wc)`` that the real approximation
-        misses is then large against the smallest singular value. A
-        ``real(H^H H)`` with condition number above ``1e10`` also warns (see
-        :func:`real_approximation`); above ``1e14`` it raises.
+        misses is then large against the smallest singular value.
     """
-    G = as_statespace(G)
-    wc = as_positive(wc, "wc")
+    G = as_system(G)
+    wc = as_nonnegative(wc, "wc")
     if G.noutputs < G.ninputs:
         raise ValueError(f"G must have at least as many outputs as inputs, "
                          f"got {G.noutputs} outputs and {G.ninputs} inputs")
-    H = freqresp(G, wc)[0]
-    H1 = real_approximation(H)
+    H = response_at(G, wc)
+    try:
+        H1 = real_approximation(H)
+    except ValueError as exc:
+        raise ValueError(f"{frequency_name(G)} at wc={wc:g} rad/s: "
+                         f"{exc}") from None
     err = np.linalg.norm(np.abs(H1) - np.abs(H)) / np.linalg.norm(H)
     if err > 0.1:
         warnings.warn(f"the real approximation of G(j wc) is poor (relative "
@@ -206,7 +255,9 @@ def svd_decoupling(G, wc):
     m = V.shape[0]
     Hd = np.abs(U[:, :m].T @ H @ V)
     dg = np.diag(Hd)
-    radius = float(np.max((Hd.sum(axis=1) - dg) / np.maximum(dg, np.finfo(float).tiny)))
+    with np.errstate(over="ignore"):
+        radius = float(np.max((Hd.sum(axis=1) - dg)
+                              / np.maximum(dg, np.finfo(float).tiny)))
     if err <= 0.1 and radius > WEAK_RADIUS:
         warnings.warn(f"the SVD-decoupled plant is not diagonally dominant "
                       f"even at wc={wc:g} rad/s (largest Gershgorin radius "
@@ -222,9 +273,10 @@ def jacobian_decoupled_plant(G, Ja, Jt, *, inputs=None, outputs=None):
 
     Parameters
     ----------
-    G : control.StateSpace
+    G : control.StateSpace, control.TransferFunction or control.FrequencyResponseData
         Plant from the ``na`` actuator forces [N] to the ``ns`` sensors
-        (accelerations [m/s^2, rad/s^2]).
+        (accelerations [m/s^2, rad/s^2]); continuous or discrete time, or
+        measured (an FRD).
     Ja : array_like, shape (ns, n) or None
         Sensor Jacobian [-, m]: sensors = ``Ja @ X`` (``None``: the sensors
         already measure ``X``, as the Stewart platform's inertial unit).
@@ -235,23 +287,24 @@ def jacobian_decoupled_plant(G, Ja, Jt, *, inputs=None, outputs=None):
 
     Returns
     -------
-    control.StateSpace
+    control.StateSpace or control.FrequencyResponseData
         ``n x n`` plant from cartesian forces/torques [N, N m] to cartesian
-        accelerations.
+        accelerations: an FRD (at the frequencies of ``G``) for an FRD
+        ``G``, else a state space with the states and ``dt`` of ``G``.
 
     Raises
     ------
     ValueError
-        If ``G`` is discrete-time or has NaN/inf, the shapes do not match
+        If ``G`` has NaN/inf (or an unspecified ``dt=True``), the shapes do not match
         ``G``, a Jacobian has NaN/inf, ``Jt`` or ``Ja`` has no full column
         rank (the message names the motion no strut or sensor sees and, for
         a square Jacobian, the dependent struts), or ``inputs``/``outputs``
         do not hold ``n`` names.
     TypeError
-        If ``G`` is not an LTI system, a Jacobian is not a real array, or
+        If ``G`` is not an LTI system or FRD, a Jacobian is not a real array, or
         ``inputs``/``outputs`` is a single string or holds non-strings.
     """
-    G = as_statespace(G)
+    G = as_system(G)
     Jt = as_array(Jt, "Jt", ndim=2)
     if Jt.shape[0] != G.ninputs:
         raise ValueError(f"Jt must have {G.ninputs} rows (one per actuator), "
@@ -282,7 +335,9 @@ def svd_decoupled_plant(G, U, V, *, inputs=None, outputs=None):
 
     Parameters
     ----------
-    G : control.StateSpace, p outputs, m inputs
+    G : control.StateSpace, control.TransferFunction or control.FrequencyResponseData
+        ``p`` outputs, ``m`` inputs; continuous or discrete time, or
+        measured (an FRD).
     U : ndarray, shape (p, p)
         Left singular vectors (columns) [-], from :func:`svd_decoupling`.
     V : ndarray, shape (m, m)
@@ -292,20 +347,22 @@ def svd_decoupled_plant(G, U, V, *, inputs=None, outputs=None):
 
     Returns
     -------
-    control.StateSpace
-        ``m x m`` plant.
+    control.StateSpace or control.FrequencyResponseData
+        ``m x m`` plant: an FRD at the frequencies of an FRD ``G``, else a
+        state space with the states and ``dt`` of ``G``.
 
     Raises
     ------
     ValueError
-        If ``G`` is discrete-time, has NaN/inf or fewer outputs than inputs,
-        ``U`` or ``V`` has the wrong shape, NaN/inf or is singular, or
+        If ``G`` has NaN/inf (or an unspecified ``dt=True``) or fewer
+        outputs than inputs, ``U`` or ``V`` has the wrong shape, NaN/inf or is singular, or
         ``inputs``/``outputs`` do not hold ``m`` names.
     TypeError
-        If ``G`` is not an LTI system, ``U``, ``V`` are not real arrays, or
+        If ``G`` is not an LTI system or FRD, ``U``, ``V`` are not real
+        arrays, or
         ``inputs``/``outputs`` is a single string or holds non-strings.
     """
-    G = as_statespace(G)
+    G = as_system(G)
     if G.noutputs < G.ninputs:
         raise ValueError(f"G must have at least as many outputs as inputs, "
                          f"got {G.noutputs} outputs and {G.ninputs} inputs")

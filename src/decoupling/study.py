@@ -17,7 +17,8 @@ import numpy as np
 from . import decouple, design, metrics, plants
 from ._freqresp import freqresp
 from ._lti import transform
-from ._validate import as_frequencies, as_int, as_positive, as_statespace
+from . import _frd
+from ._validate import as_frequencies, as_int, as_positive, as_system
 
 __all__ = ["Study", "compare_architectures", "gravimeter", "stewart_platform",
            "findings"]
@@ -26,7 +27,9 @@ __all__ = ["Study", "compare_architectures", "gravimeter", "stewart_platform",
 @dataclass(frozen=True)
 class Study:
     """Result of :func:`compare_architectures` (all systems are
-    :class:`control.StateSpace` with named signals).
+    :class:`control.StateSpace` with named signals; for a measured plant
+    the plants and closed loops are :class:`control.FrequencyResponseData`
+    at its frequencies and the controllers state space).
 
     Each parameter is also an attribute of the same name.
 
@@ -80,17 +83,50 @@ class Study:
     f0: float
 
 
+def _default_names(G) -> bool:
+    """True if ``G`` has python-control's default signal names."""
+    return (list(G.input_labels) == [f"u[{i}]" for i in range(G.ninputs)]
+            and list(G.output_labels) == [f"y[{i}]" for i in range(G.noutputs)])
+
+
+def _by_position(G, Gd, n_ground, n_perf):
+    """``Gd`` renamed so that its actuators and sensors carry G's names."""
+    p = G.noutputs
+    if Gd.noutputs == p:                    # the sensors are the performance
+        outputs = list(G.output_labels)
+    elif Gd.noutputs == n_perf + p:
+        outputs = [f"z[{i}]" for i in range(n_perf)] + list(G.output_labels)
+    else:
+        raise ValueError(
+            f"G and Gd have python-control's default signal names, so they are "
+            f"matched by position, but Gd has {Gd.noutputs} outputs: by "
+            f"position it must have the {n_perf} performance outputs then the "
+            f"{p} sensors of G ({n_perf + p}), or only the {p} sensors; or "
+            "name the signals (they are then matched by name)")
+    inputs = [f"w[{i}]" for i in range(n_ground)] + list(G.input_labels)
+    return transform(Gd, inputs=inputs, outputs=outputs)
+
+
 def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
                           cartesian_inputs=None, cartesian_outputs=None,
                           n_performance=None, name="plant"):
     """Jacobian and SVD decoupling, diagonal control and closed loops.
 
+    Signals are matched by name: the actuators of ``Gd`` are the inputs of
+    ``G`` (same names) and its sensors the outputs of ``G``. If ``G`` and
+    ``Gd`` both keep python-control's default names (``u[i]``, ``y[i]``),
+    they are matched by position instead: the last ``m`` inputs of ``Gd``
+    are the actuators, and its last ``p`` outputs the sensors (or all its
+    outputs, if it has only ``p``).
+
     Parameters
     ----------
-    G : control.StateSpace
+    G : control.StateSpace, control.TransferFunction or control.FrequencyResponseData
         Plant from the ``m`` actuator forces [N] to the ``p >= m`` sensors
-        (accelerations [m/s^2, rad/s^2]).
-    Gd : control.StateSpace
+        (accelerations [m/s^2, rad/s^2]): a model or measured data (an FRD,
+        whose response at ``f_svd`` and ``fc`` must be measured or
+        interpolable; see :mod:`decoupling._frd`).
+    Gd : control.StateSpace, control.TransferFunction or control.FrequencyResponseData
         The same plant with ground-acceleration inputs [m/s^2, rad/s^2]
         first, then the actuators; outputs: the absolute accelerations of
         the payload first (performance), then the sensors (named as in
@@ -122,13 +158,15 @@ def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
     Raises
     ------
     TypeError
-        If ``G`` or ``Gd`` is not an LTI system, a frequency is not a real
+        If ``G`` or ``Gd`` is not an LTI system or FRD, a frequency is not a real
         number, ``n_performance`` is not an integer, ``name`` is not a
         string, or a Jacobian or a signal name has the wrong type (see
         :func:`decoupling.decouple.jacobian_decoupled_plant`).
     ValueError
         If ``fc``, ``f_svd`` or ``f0`` is not positive and finite, ``Gd``
-        does not have the ground inputs then the actuators of ``G``,
+        does not have the ground inputs then the actuators of ``G``, or
+        not the sensors of ``G`` among its outputs (by name, or by position
+        for default names; the message says how to name them),
         ``n_performance`` is not between 1 and the number of outputs of
         ``Gd``, a Jacobian has the wrong shape or no full rank (see
         :func:`decoupling.decouple.jacobian_decoupled_plant`), ``G(j 2 pi
@@ -142,8 +180,8 @@ def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
         From :func:`decoupling.decouple.svd_decoupling`, when the SVD
         decoupling at ``f_svd`` is weak.
     """
-    G = as_statespace(G)
-    Gd = as_statespace(Gd, "Gd")
+    G = as_system(G)
+    Gd = as_system(Gd, "Gd")
     fc = as_positive(fc, "fc")
     f_svd = fc if f_svd is None else as_positive(f_svd, "f_svd")
     f0 = as_positive(f0, "f0")
@@ -151,15 +189,26 @@ def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
         raise TypeError(f"name must be a str, got {type(name).__name__}")
     sensors, actuators = list(G.output_labels), list(G.input_labels)
     n_ground = Gd.ninputs - G.ninputs
-    if n_ground <= 0 or list(Gd.input_labels)[n_ground:] != actuators:
-        raise ValueError(f"Gd must have ground inputs then the actuators "
-                         f"{actuators}, got {list(Gd.input_labels)}")
     n_perf = n_ground if n_performance is None else as_int(
         n_performance, "n_performance", minimum=1)
+    if n_ground > 0 and _default_names(G) and _default_names(Gd):
+        Gd = _by_position(G, Gd, n_ground, n_perf)
+    how = ("signals are matched by name: name them, e.g. control.ss(A, B, C, "
+           "D, inputs=[...], outputs=[...]) or G.update_names(inputs=[...], "
+           "outputs=[...]), or leave both G and Gd with python-control's "
+           "default names (u[i], y[i]) to match them by position")
+    if n_ground <= 0 or list(Gd.input_labels)[n_ground:] != actuators:
+        raise ValueError(f"Gd must have ground inputs then the actuators "
+                         f"{actuators}, got {list(Gd.input_labels)}; {how}")
     if n_perf > Gd.noutputs:
         raise ValueError(f"n_performance must be at most the {Gd.noutputs} "
                          f"outputs of Gd, got {n_perf}")
     perf = list(Gd.output_labels)[:n_perf]
+    missing = [s for s in sensors if s not in list(Gd.output_labels)]
+    if missing:
+        raise ValueError(f"Gd must have the sensors {sensors} of G among its "
+                         f"outputs, got {list(Gd.output_labels)} (missing "
+                         f"{missing}); {how}")
     if list(Gd.output_labels)[-len(sensors):] != sensors or Gd.noutputs == n_perf:
         # the sensors are the performance outputs: duplicate them
         measured = [s + "_meas" for s in sensors]
@@ -299,7 +348,10 @@ def findings(study: Study, *, band=(0.5, 2.0), f_points=(1.0, 5.0), n=200):
         Frequencies [Hz], > 0, at which the transmissibility reduction is
         given.
     n : int
-        Number of frequencies in the band, >= 1.
+        Number of frequencies in the band, >= 1. For a measured plant (the
+        study of an FRD) the measured frequencies inside the band are used
+        instead, and the values at ``f_points``, ``fc`` and ``10 fc`` are
+        measured or interpolated (see :mod:`decoupling._frd`).
 
     Returns
     -------
@@ -320,7 +372,8 @@ def findings(study: Study, *, band=(0.5, 2.0), f_points=(1.0, 5.0), n=200):
     ValueError
         If ``band`` is not ``(lo, hi)`` with ``0 < lo < hi`` finite,
         ``f_points`` is empty, not 1-D, not finite or not positive, or
-        ``n < 1``.
+        ``n < 1``; for a measured plant also if no measured frequency lies
+        in the band, or a frequency is not measured and not interpolable.
     """
     if not isinstance(study, Study):
         raise TypeError(f"study must be a Study (from compare_architectures), "
@@ -342,7 +395,15 @@ def findings(study: Study, *, band=(0.5, 2.0), f_points=(1.0, 5.0), n=200):
     out = {}
     for name, P, T in [("Jacobian", study.Gx, study.T_cen),
                        ("SVD", study.Gsvd, study.T_svd)]:
-        H = freqresp(P, w)
+        if _frd.is_frd(P):
+            wm = _frd.data(P)[0]
+            wm = wm[(wm >= w[0]) & (wm <= w[-1])]
+            if wm.size == 0:
+                raise ValueError(f"no measured frequency of the plant lies in "
+                                 f"the band {f[0]:g} to {f[-1]:g} Hz")
+            H = freqresp(P, wm)
+        else:
+            H = freqresp(P, w)
         row = {"max Gershgorin radius": float(metrics.gershgorin_radii(H).max()),
                "max Gershgorin radius at 10 fc": float(metrics.gershgorin_radii(
                    freqresp(P, 2 * np.pi * 10 * study.fc)).max()),

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["transform", "names", "response_at", "frequency_name"]
+__all__ = ["transform", "names", "response_at", "frequency_name", "term_scale"]
 
 
 def names(G):
@@ -44,6 +44,34 @@ def response_at(G, w, *, name="G", arg="wc"):
     for item in caught:
         warnings.warn(item.message, item.category, stacklevel=3)
     return H
+
+
+def term_scale(G, w) -> float:
+    """Size of the terms that sum to ``G(j w)`` of a state-space ``G``.
+
+    ``max_ij (|C| |(s I - A)^{-1} B| + |D|)_ij`` at ``s = j w`` (or
+    ``e^{j w dt}``): a response far below it (``1e-10`` of it) is zero up to
+    round-off, as the DC gain of accelerometers on a suspended body
+    (``D - C A^{-1} B`` cancels). ``inf`` when ``s I - A`` is singular; 0
+    for an FRD (no terms known).
+    """
+    if not hasattr(G, "A"):
+        return 0.0
+    A, B, C, D = (np.asarray(G.A, float), np.asarray(G.B, float),
+                  np.asarray(G.C, float), np.asarray(G.D, float))
+    scale = float(np.abs(D).max()) if D.size else 0.0
+    if A.shape[0] == 0:
+        return scale
+    dt = getattr(G, "dt", 0)
+    s = np.exp(1j * w * dt) if dt not in (0, None) else 1j * w
+    try:
+        with np.errstate(all="ignore"):
+            X = np.linalg.solve(s * np.eye(A.shape[0]) - A, B)
+    except np.linalg.LinAlgError:
+        return np.inf
+    with np.errstate(all="ignore"):
+        T = np.abs(C) @ np.abs(X)
+    return float(max(scale, np.max(T + np.abs(D))))
 
 
 def transform(G, Tout=None, Tin=None, *, inputs=None, outputs=None, name=None):

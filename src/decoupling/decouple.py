@@ -15,7 +15,7 @@ import warnings
 
 import numpy as np
 
-from ._lti import frequency_name, response_at, transform
+from ._lti import frequency_name, response_at, term_scale, transform
 from ._validate import (SINGULAR_COND, as_array, as_full_rank, as_names,
                         as_nonnegative, as_square, as_system)
 
@@ -218,7 +218,9 @@ def svd_decoupling(G, wc):
         (``G(j wc)`` is not finite), lies past the Nyquist frequency of a
         discrete ``G`` (see :func:`decoupling.freqresp`) or between
         measured frequencies where an FRD is not smooth, or ``G(j wc)`` has
-        no unique real approximation: it is zero, or singular (smallest
+        no unique real approximation: it is zero (exactly, or up to
+        round-off: its entries below ``1e-10`` of the terms that form them,
+        as the DC gain of accelerometers), or singular (smallest
         singular value below ``1e-12`` of the largest; see
         :func:`real_approximation`).
 
@@ -240,6 +242,13 @@ def svd_decoupling(G, wc):
         raise ValueError(f"G must have at least as many outputs as inputs, "
                          f"got {G.noutputs} outputs and {G.ninputs} inputs")
     H = response_at(G, wc)
+    terms = term_scale(G, wc)
+    if np.isfinite(terms) and np.abs(H).max() <= 1e-10 * terms:
+        raise ValueError(f"{frequency_name(G)} at wc={wc:g} rad/s is zero up to "
+                         f"round-off (largest entry {np.abs(H).max():.2g}, "
+                         f"{np.abs(H).max() / terms:.1g} of the terms that "
+                         "form it; e.g. the DC gain of accelerometers): its "
+                         "real approximation is not unique; choose another wc")
     try:
         H1 = real_approximation(H)
     except ValueError as exc:

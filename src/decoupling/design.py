@@ -23,7 +23,7 @@ import numpy as np
 
 from . import _frd
 from ._freqresp import freqresp
-from ._lti import response_at, transform
+from ._lti import response_at, term_scale, transform
 from ._validate import (as_array, as_frequencies, as_full_rank, as_names,
                         as_positive, as_square, as_system)
 
@@ -91,8 +91,9 @@ def diagonal_controller(G, wc, w0):
         positive and finite, ``wc`` is a pole of ``G`` (or past the Nyquist
         frequency of a discrete ``G``, or not available from an FRD), a
         diagonal element of ``G(j wc)`` is zero (exactly, or up to
-        round-off: ``|G_ii| <=`` :data:`DEAD_RTOL` ``||G(j wc)||_2``), or the
-        gains overflow.
+        round-off: ``|G_ii| <=`` :data:`DEAD_RTOL` ``||G(j wc)||_2``, or
+        below that fraction of the terms that form ``G(j wc)`` for a
+        model), or the gains overflow.
     TypeError
         If ``G`` is not an LTI system or FRD, or ``wc`` or ``w0`` is not a
         real number.
@@ -116,7 +117,9 @@ def diagonal_controller(G, wc, w0):
     H = response_at(G, wc)
     g = np.diagonal(H)
     d = np.abs(g)
-    scale = float(np.linalg.norm(H, 2))
+    # relative to ||G(j wc)||, and to the terms that form G(j wc), so that a
+    # response that is round-off as a whole is not taken for a live one
+    scale = max(float(np.linalg.norm(H, 2)), term_scale(G, wc))
     dead = d <= DEAD_RTOL * scale
     if np.any(dead):
         raise ValueError(f"G has a zero diagonal element at wc (|G_ii(j wc)| "

@@ -128,12 +128,20 @@ def finite(x):
 def test_fuzz_rga(H):
     ok, L = call(metrics.rga, H, names=["H"])
     if ok:
-        assert L.shape == H.shape and finite(L)
-        n = H.shape[-1]
-        scale = np.abs(L).sum(axis=(-2, -1), keepdims=True) / n + 1.0
-        # rows and columns sum to one (to a tolerance scaled by |Lambda|)
-        assert np.all(np.abs(L.sum(-1) - 1) <= 1e-6 * scale[..., 0])
-        assert np.all(np.abs(L.sum(-2) - 1) <= 1e-6 * scale[..., 0])
+        assert L.shape == H.shape
+        p, m = H.shape[-2:]
+        # NaN only at whole singular matrices of a stack (warned), not all
+        Lf = L.reshape(-1, p, m)
+        bad = np.isnan(Lf).any(axis=(-2, -1))
+        assert np.all(np.isnan(Lf[bad])) and finite(Lf[~bad]) and not np.all(bad)
+        Lf = Lf[~bad]
+        scale = np.abs(Lf).sum(axis=(-2, -1), keepdims=True) / min(p, m) + 1.0
+        # rows (p <= m) and columns (p >= m) sum to one (Lambda = H x
+        # (H^+)^T), to a tolerance scaled by |Lambda|
+        if p <= m:
+            assert np.all(np.abs(Lf.sum(-1) - 1) <= 1e-6 * scale[..., 0])
+        if p >= m:
+            assert np.all(np.abs(Lf.sum(-2) - 1) <= 1e-6 * scale[..., 0])
 
 
 @FUZZ
@@ -141,7 +149,9 @@ def test_fuzz_rga(H):
 def test_fuzz_rga_number(H):
     ok, r = call(metrics.rga_number, H, names=["H"])
     if ok:
-        assert r.shape == H.shape[:-2] and finite(r) and np.all(r >= 0)
+        good = ~np.isnan(r)                 # NaN: a singular matrix, warned
+        assert r.shape == H.shape[:-2] and np.any(good)
+        assert finite(r[good]) and np.all(r[good] >= 0)
 
 
 @FUZZ
@@ -149,7 +159,11 @@ def test_fuzz_rga_number(H):
 def test_fuzz_gershgorin(H):
     ok, z = call(metrics.gershgorin_radii, H, names=["H"])
     if ok:
-        assert z.shape == H.shape[:-1] and finite(z) and np.all(z >= 0)
+        good = ~np.isnan(z)                 # NaN: a zero diagonal, warned
+        assert z.shape == H.shape[:-1] and np.any(good)
+        assert finite(z[good]) and np.all(z[good] >= 0)
+        assert np.all(np.diagonal(H, axis1=-2, axis2=-1)[~good] == 0) or \
+            not finite(z)
 
 
 @pytest.mark.parametrize("H, expected", [
@@ -601,6 +615,7 @@ def test_very_high_damping_warns_poor_real_approximation():
     (1e-4, False, 0.0),     # cond(G) 2e4: radius 0.05, fine
     (1e-5, True, 0.3),      # cond(G) 2e5: radius 0.5
     (1e-6, True, 3.0),      # cond(G) 2e6: radius 5
+    (1e-7, True, 30.0),     # cond(G) 2e7: radius 51 (full rank: issue 15)
 ])
 def test_near_singular_G_wc_warns_when_svd_decoupling_fails(la, warns, radius_min):
     G = plants.gravimeter(la=la)
@@ -615,7 +630,7 @@ def test_near_singular_G_wc_warns_when_svd_decoupling_fails(la, warns, radius_mi
         assert r < decouple.WEAK_RADIUS
 
 
-@pytest.mark.parametrize("la", [1e-7, 0.0])
+@pytest.mark.parametrize("la", [0.0])      # sigma_min / sigma_max = 3e-17
 def test_singular_G_wc_raises(la):
     with pytest.raises(ValueError, match="singular"):
         decouple.svd_decoupling(plants.gravimeter(la=la), WC)
@@ -630,15 +645,18 @@ def test_rank_deficient_jacobian_names_the_struts():
 
 
 def test_real_approximation_thresholds():
-    H = np.diag([1.0, 1e-6])                      # cond(real(H^H H)) = 1e12
-    with pytest.warns(RuntimeWarning, match="ill-conditioned"):
-        decouple.real_approximation(H)
-    with pytest.raises(ValueError, match="singular"):
-        decouple.real_approximation(np.diag([1.0, 1e-8]))
+    """Issue 15: rank is tested on the singular values of H itself (limit
+    1e-12 of the largest) and nothing is squared, so cond 1e6 to 1e11 are
+    exact and silent."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
+        for d in (1e-6, 1e-8, 1e-11):
+            np.testing.assert_allclose(decouple.real_approximation(np.diag([1.0, d])),
+                                       np.diag([1.0, d]), rtol=1e-15, atol=0)
         np.testing.assert_allclose(decouple.real_approximation(1e250 * np.eye(2)),
                                    1e250 * np.eye(2))
+    with pytest.raises(ValueError, match="singular"):
+        decouple.real_approximation(np.diag([1.0, 1e-13]))
 
 
 # ----------------------------------------------------------------------

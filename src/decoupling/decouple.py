@@ -119,7 +119,11 @@ def real_approximation(H) -> np.ndarray:
     Z = Qf[:p, m:] + 1j * Qf[p:, m:]
     use_z = np.sum(np.abs(Z) ** 2, axis=1) < np.sum(np.abs(Y) ** 2, axis=1)
     q = np.where(use_z, -np.sum(Z * Z, axis=1), np.sum(Y * Y, axis=1))
-    turn = np.exp(-0.5j * np.angle(q))[:, None]
+    # phi_i = angle(q_i) / 2 is defined up to pi (the row's sign); for a
+    # negative real q_i take angle = pi, whatever the sign of its round-off
+    ang = np.where((q.real < 0) & (np.abs(q.imag) <= 1e-13 * np.abs(q)),
+                   np.pi, np.angle(q))
+    turn = np.exp(-0.5j * ang)[:, None]
     Ht, Yt = turn * Hs, turn * Y
     W, c, Vt = np.linalg.svd(Yt.real, full_matrices=False)
     if not c[-1] > 1e-8:

@@ -36,7 +36,10 @@ def response_at(G, w, *, name="G", arg="wc"):
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        H = freqresp(G, w)[0]
+        try:
+            H = freqresp(G, w)[0]
+        except ValueError as exc:
+            raise ValueError(f"{arg}={w:g} rad/s: {exc}") from None
     if not np.all(np.isfinite(H)):
         raise ValueError(f"{arg}={w:g} rad/s is a pole of {name}: "
                          f"{frequency_name(G).replace('G', name, 1)} is not "

@@ -196,7 +196,8 @@ def svd_decoupling(G, wc):
         Plant with ``p >= m``: a model (continuous time, or discrete time
         with ``dt > 0`` [s], where ``G(e^{j wc dt})`` is used), or measured
         data (an FRD: its value at ``wc``, measured or interpolated where
-        the data are smooth; see :mod:`decoupling._frd`).
+        the data are smooth; see :mod:`decoupling.design`, *Measured
+        plants*).
     wc : float
         Decoupling frequency [rad/s], >= 0. ``wc = 0`` (static decoupling,
         ``G(0)`` is real) needs a finite ``G(0)``.

@@ -8,11 +8,16 @@ Measured plants
 ---------------
 Every function that takes a plant also takes a measured one, a
 :class:`control.FrequencyResponseData` (FRD, ``omega`` in rad/s): the
-controller is designed from the data at ``wc`` (see
-:mod:`decoupling._frd` for frequencies between measured points), and
-loop gains, closed loops and sensitivities of an FRD are FRDs at its
-frequencies. :func:`nyquist_stability` gives the stability verdict of a
-loop closed on data.
+controller is designed from the data at ``wc``, and loop gains, closed
+loops and sensitivities of an FRD are FRDs at its frequencies.
+:func:`nyquist_stability` gives the stability verdict of a loop closed on
+data. At a measured frequency (within a relative ``1e-9``) the data are
+used as they are; between two, the response is interpolated by a local
+cubic in ``log(omega)`` where the data are smooth (the cubic and the
+quadratic through the nearest points agree to ``1e-3`` of the largest
+entry), and otherwise a :class:`ValueError` names the measured frequencies
+around the requested one (the same rule in every function, from
+:func:`decoupling.freqresp`).
 """
 from __future__ import annotations
 
@@ -71,7 +76,7 @@ def diagonal_controller(G, wc, w0):
     G : control.StateSpace, control.TransferFunction or control.FrequencyResponseData
         Square (decoupled) plant, ``n x n``: a model (continuous or
         discrete time) or measured data (an FRD, used at ``wc``: measured
-        or interpolated where smooth; see :mod:`decoupling._frd`).
+        or interpolated where smooth; see the module notes).
     wc : float
         Crossover frequency [rad/s], > 0 (below the Nyquist frequency
         ``pi / T`` for a discrete ``G``).

@@ -125,7 +125,7 @@ def compare_architectures(G, Gd, Ja, Jt, *, fc, f_svd=None, f0=0.1,
         Plant from the ``m`` actuator forces [N] to the ``p >= m`` sensors
         (accelerations [m/s^2, rad/s^2]): a model or measured data (an FRD,
         whose response at ``f_svd`` and ``fc`` must be measured or
-        interpolable; see :mod:`decoupling._frd`).
+        interpolable; see :mod:`decoupling.design`, *Measured plants*).
     Gd : control.StateSpace, control.TransferFunction or control.FrequencyResponseData
         The same plant with ground-acceleration inputs [m/s^2, rad/s^2]
         first, then the actuators; outputs: the absolute accelerations of
@@ -351,7 +351,8 @@ def findings(study: Study, *, band=(0.5, 2.0), f_points=(1.0, 5.0), n=200):
         Number of frequencies in the band, >= 1. For a measured plant (the
         study of an FRD) the measured frequencies inside the band are used
         instead, and the values at ``f_points``, ``fc`` and ``10 fc`` are
-        measured or interpolated (see :mod:`decoupling._frd`).
+        measured or interpolated (see :mod:`decoupling.design`, *Measured
+        plants*).
 
     Returns
     -------

@@ -211,6 +211,59 @@ def _cases():
              lambda: report.compare(np.eye(2), np.eye(3), decimals=2)),
         Case("report.fmt_number", "a string",
              lambda: report.fmt_number("0.5")),
+    ] + _numerics_cases(G, wc)
+
+
+def _numerics_cases(G, wc):
+    """Issues 14-16: user plants, measured plants (FRD), discrete time."""
+    import control as ct
+
+    from . import decouple, design, freqresp, plants, study
+
+    m = plants.gravimeter_model()
+    lag = ct.ss(ct.tf([1.0], [1.0, 0.1]))
+    mode = ct.frd(ct.tf([1.0], [1.0, 0.02, 100.0]), np.logspace(-1, 3, 41))
+    P = ct.ss(ct.tf([[[1.0], [0.5]], [[0.3], [1.0]]],
+                    [[[1, 3, 3, 1], [1, 4, 4]], [[1, 2, 1], [1, 3, 3, 1]]]))
+    K5 = ct.ss([], [], [], 5 * np.eye(2))
+    bad = ct.frd(G, [1.0, 2.0, 3.0])
+    bad.frdata[0, 0, 1] = np.nan
+    return [
+        Case("decouple.real_approximation", "complex rank 1, `[[1, 1j], [1, 1j]]`",
+             lambda: decouple.real_approximation([[1, 1j], [1, 1j]])),
+        Case("decouple.svd_decoupling", "static (`wc=0`) on an integrator",
+             lambda: decouple.svd_decoupling(ct.ss(np.zeros((2, 2)), np.eye(2),
+                                                   np.eye(2), np.zeros((2, 2))), 0.0)),
+        Case("decouple.svd_decoupling", "measured plant (FRD) with a NaN",
+             lambda: decouple.svd_decoupling(bad, 1.0)),
+        Case("design.diagonal_controller", "a channel zero up to round-off (4e-17)",
+             lambda: design.diagonal_controller(ct.ss([], [], [], [[4e-17, 1.0], [1.0, 1.0]]),
+                                                1.0, 0.1)),
+        Case("design.diagonal_controller", "phase of G_ii(j wc) near -90 deg",
+             lambda: design.diagonal_controller(lag, 1.0, 0.01)),
+        Case("design.diagonal_controller", "discrete plant with `dt=True`",
+             lambda: design.diagonal_controller(ct.ss([[0.5]], [[1.0]], [[1.0]],
+                                                      [[0.0]], True), 1.0, 0.1)),
+        Case("design.loop_gain", "controller with another sampling time",
+             lambda: design.loop_gain(lag, ct.ss([[0.5]], [[1.0]], [[1.0]],
+                                                 [[0.0]], 0.01))),
+        Case("design.svd_controller", "a measured (FRD) controller",
+             lambda: design.svd_controller(ct.frd(ct.ss([], [], [], np.eye(2)), [1.0, 2.0]),
+                                           np.eye(2), np.eye(2),
+                                           inputs=["a", "b"], outputs=["c", "d"])),
+        Case("freqresp", "FRD between points across a sharp resonance",
+             lambda: freqresp(mode, 10.3)),
+        Case("freqresp", "FRD outside its measured frequencies",
+             lambda: freqresp(mode, 2e3)),
+        Case("design.nyquist_stability", "data too coarse (12 points, 6 decades)",
+             lambda: design.nyquist_stability(ct.frd(P, np.logspace(-3, 3, 12)), K5)),
+        Case("design.nyquist_stability", "data end before the loop gain is < 1",
+             lambda: design.nyquist_stability(ct.frd(P, np.logspace(-3, 0, 500)), K5)),
+        Case("study.compare_architectures", "Gd's actuators named `a, b, c`",
+             lambda: study.compare_architectures(
+                 m.statespace(), ct.ss(m.statespace(disturbances=True),
+                                       inputs=["Dx", "Dy", "Rz", "a", "b", "c"]),
+                 m.J_sensors, m.J_actuators, fc=10.0)),
     ]
 
 

@@ -257,8 +257,9 @@ def svd_decoupling(G, wc):
     try:
         H1 = real_approximation(H)
     except ValueError as exc:
-        raise ValueError(f"{frequency_name(G)} at wc={wc:g} rad/s: "
-                         f"{exc}") from None
+        msg = str(exc)
+        msg = msg[2:] if msg.startswith("H ") else ": " + msg   # "H is ..."
+        raise ValueError(f"{frequency_name(G)} at wc={wc:g} rad/s {msg}") from None
     err = np.linalg.norm(np.abs(H1) - np.abs(H)) / np.linalg.norm(H)
     if err > 0.1:
         warnings.warn(f"the real approximation of G(j wc) is poor (relative "

@@ -253,3 +253,25 @@ def test_bad_frds_get_clear_errors():
     with pytest.raises(ValueError, match="sampling time"):
         design.loop_gain(G, ct.ss([[0.5]], np.ones((1, 4)), np.ones((3, 1)),
                                   np.zeros((3, 4)), dt=0.01))
+
+
+_K3 = design.diagonal_controller(G[:3, :], WC, W0)
+_SYSTEMS = [F, G, ct.frd(G[:3, :], OMEGA[::10]), ct.frd(ct.ss(_K3) * 1.0, OMEGA),
+            _K3, None, "K", np.eye(3), ct.ss([[0.5]], [[1.0]], [[1.0]], [[0.0]], 0.01)]
+
+
+@pytest.mark.parametrize("a", range(len(_SYSTEMS)))
+@pytest.mark.parametrize("b", range(len(_SYSTEMS)))
+def test_any_pair_gets_a_result_or_a_clear_error(a, b):
+    """sensitivity, nyquist_stability, loop_gain, close_loop on any pair:
+    a result, or ValueError/TypeError naming an argument; no numpy error."""
+    Ga, Kb = _SYSTEMS[a], _SYSTEMS[b]
+    for fn in (design.sensitivity, design.nyquist_stability, design.loop_gain,
+               design.close_loop):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            try:
+                fn(Ga, Kb)
+            except (ValueError, TypeError) as exc:
+                msg = str(exc)
+                assert any(w in msg for w in ("G", "K", "omega", "loop")), msg

@@ -90,8 +90,10 @@ def real_approximation(H) -> np.ndarray:
     column-scaling equivariant, and exactly so in floating point). Against
     a 60-digit mpmath evaluation of the MATLAB formula: ``H`` exactly real
     up to row phases gives ``H1`` to ``1e-16`` per row whatever the
-    scaling; nearly real ``H`` with rows scaled over 5 / 8 decades gives
-    ``1e-12`` / ``5e-10`` per row (the MATLAB formula: ``3e-7`` / ``8e-5``).
+    scaling; nearly real ``H`` (5% off) with rows scaled over 2 / 5 / 8
+    decades gives ``1e-14`` / ``8e-12`` / ``2e-9`` per row, relative to the
+    row (the MATLAB formula in float64: ``5e-11`` / ``6e-5`` / ``19``;
+    ``tests/test_numerics.py``).
     """
     H = as_array(H, "H", ndim=2, allow_complex=True).astype(complex)
     p, m = H.shape

@@ -93,6 +93,8 @@ def test_discrete_decoupled_plant_and_controller(plant):
     assert np.abs(poles).max() < 1
     # the loop gain and the closed loop keep the sampling time
     assert design.loop_gain(plant, Kf).dt == T
+    # a static gain (dt=None) goes with either time base
+    assert design.loop_gain(plant, ct.ss([], [], [], np.ones((3, 4)))).dt == T
     CL = design.close_loop(ct.c2d(plants.gravimeter(disturbances=True), T, "zoh"),
                            Kf)
     assert CL.dt == T and np.abs(CL.poles()).max() < 1

@@ -186,7 +186,7 @@ def _loop(k):
     return P, K
 
 
-@pytest.mark.parametrize("k", [0.5, 2.0, 5.0, 9.0, 20.0, -0.5, -3.0])
+@pytest.mark.parametrize("k", [0.5, 2.0, 5.0, 9.0, 20.0, -0.5, -1.2, -3.0])
 def test_nyquist_verdict_equals_python_control_poles(k):
     P, K = _loop(k)
     poles = ct.feedback(ct.series(K, P), np.eye(2)).poles()

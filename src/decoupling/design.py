@@ -166,9 +166,14 @@ def diagonal_controller(G, wc, w0):
 
 
 def _same_dt(G, K):
-    """Raise unless ``G`` and ``K`` share a time base (0/None: continuous)."""
-    dg = 0 if G.dt in (None, 0) else G.dt
-    dk = 0 if K.dt in (None, 0) else K.dt
+    """The common sampling time of ``G`` and ``K`` (0: continuous time).
+
+    ``dt=None`` (a static gain: either time base) goes with anything.
+    """
+    if G.dt is None or K.dt is None:
+        dt = K.dt if G.dt is None else G.dt
+        return 0 if dt is None else dt
+    dg, dk = G.dt, K.dt
     if dg != dk:
         raise ValueError(f"G and K must have the same sampling time, got "
                          f"G.dt={G.dt} and K.dt={K.dt} (0: continuous time)")

@@ -14,13 +14,15 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
-from decoupling._validate import as_bool
-from decoupling.analytic import evaluate, matrices, symbols
+from decoupling._validate import as_bool, as_int
+from decoupling.analytic import evaluate, matrices, parameters, symbols
 
-from .report import compare, markdown_table
+from .report import compare, fmt_number, markdown_table
 
 __all__ = ["report_formulas", "report_pipeline", "REPORT_TABLES", "report_table",
-           "table_markdown", "table_agreement", "equation_markdown"]
+           "table_markdown", "table_agreement", "equation_markdown",
+           "REPORT_PARAMETERS", "LISTED_PARAMETERS", "parameter_differences",
+           "versus_report", "Equation", "equation"]
 
 
 # ----------------------------------------------------------------------
@@ -154,6 +156,124 @@ REPORT_TABLES = {
 _TABLE_FRAMES = {"Mt": ("L", 0), "Kt": ("L", 2), "Mm": ("M", 0),
                  "Km": ("M", 2), "Mk": ("K", 0), "Kk": ("K", 2)}
 
+#: The parameters the report's printed tables 2.1-2.6 were computed with:
+#: the chapter-1 values (``h = 1.7``, ``ha = h/2 = 0.85``; Table 2.4's
+#: ``k1 ha = 12750`` shows ``ha = 0.85``).
+REPORT_PARAMETERS = {"l": 1.0, "h": 1.7, "la": 0.5, "ha": 0.85, "m": 400.0,
+                     "I": 115.0, "k": 15e3, "c": 20.0}
+
+#: The parameters as the report's section 2.5 lists them (``h = 2*1.7``,
+#: ``ha = h/2``): they do not give its printed tables.
+LISTED_PARAMETERS = dict(REPORT_PARAMETERS, h=2 * 1.7, ha=1.7)
+
+
+def parameter_differences(expr, **params) -> dict:
+    """The parameters ``expr`` depends on whose values differ from the report's.
+
+    The report's printed numbers of section 2 (and its poles of section 1.3)
+    are for :data:`REPORT_PARAMETERS`; a value recomputed with other
+    parameters can only be compared with them where it does not depend on
+    the parameters that changed.
+
+    Parameters
+    ----------
+    expr : sympy.Expr or sympy.Matrix
+        The symbolic result the compared numbers come from.
+    **params : float
+        The parameters used, see :func:`decoupling.analytic.parameters`.
+        Without per-strut values (``k1..c3``), the per-strut symbols of
+        ``expr`` count as ``k`` and ``c``.
+
+    Returns
+    -------
+    dict of str -> (float, float)
+        Name (a key of :func:`decoupling.analytic.parameters`, e.g.
+        ``"k"``) -> (the value used, the report's value), in the order of
+        :class:`decoupling.analytic.GravimeterSymbols`; empty if ``expr``
+        depends only on parameters that have the report's values.
+
+    Raises
+    ------
+    TypeError
+        If ``expr`` is not a sympy object; for an unknown parameter name or
+        a non-numeric value (see :func:`decoupling.analytic.parameters`).
+    ValueError
+        For a non-finite or out-of-range parameter value.
+
+    Examples
+    --------
+    >>> S = symbols()
+    >>> parameter_differences(S.k * S.ha, k=2e4, h=3.0)
+    {'k': (20000.0, 15000.0)}
+    """
+    if not isinstance(expr, (sp.Basic, sp.MatrixBase)):
+        raise TypeError(f"expr must be a sympy expression or matrix, got "
+                        f"{type(expr).__name__}")
+    S = symbols()
+    here = parameters(**params)
+    ref = parameters(**REPORT_PARAMETERS)
+    if not any(key in params for key in ("k1", "k2", "k3", "c1", "c2", "c3")):
+        expr = expr.xreplace({S.k1: S.k, S.k2: S.k, S.k3: S.k,
+                              S.c1: S.c, S.c2: S.c, S.c3: S.c})
+    free = expr.free_symbols
+    out = {}
+    for name in S._fields:
+        sym = getattr(S, name)
+        if sym in free and sym in here and here[sym] != ref[sym]:
+            out[name] = (here[sym], ref[sym])
+    return out
+
+
+def _differences_text(diff) -> str:
+    """``"k = 15000 (here 20000)"`` for each entry of a differences dict."""
+    return ", ".join(f"{name} = {fmt_number(ref, 6)} (here {fmt_number(val, 6)})"
+                     for name, (val, ref) in diff.items())
+
+
+def versus_report(computed, printed, depends_on, *, decimals=None, sig=None,
+                  **params) -> str:
+    """How a recomputed value compares with the report's printed one, in words.
+
+    Like :func:`decoupling_book.report.compare`, but honest when the
+    parameters differ from the report's: the sentence then says that the
+    values differ and for which parameters the report printed them.
+
+    Parameters
+    ----------
+    computed, printed : array_like, shape (p, m)
+        The recomputed value and the report's printed one (real).
+    depends_on : sympy.Expr or sympy.Matrix
+        The symbolic result ``computed`` comes from (see
+        :func:`parameter_differences`).
+    decimals, sig : int, optional
+        The report's printed precision, exactly one of them (see
+        :func:`decoupling_book.report.compare`).
+    **params : float
+        The parameters used (see :func:`decoupling.analytic.parameters`).
+
+    Returns
+    -------
+    str
+        A phrase that starts with a verb: ``"agrees to the printed 1
+        decimal (largest difference 0)"``, or ``"differs from it (largest
+        difference 5e+03): the report printed it for k = 15000 (here
+        20000)"``.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`decoupling_book.report.compare` (bad matrices, shapes that
+        differ, bad or missing precision) and :func:`parameter_differences`
+        (``depends_on`` not a sympy object, bad parameters).
+    """
+    res = compare(computed, printed, decimals=decimals, sig=sig)
+    diff = parameter_differences(depends_on, **params)
+    if not diff:
+        return res["text"]
+    verb = "agrees with it even so" if res["ok"] else "differs from it"
+    return (f"{verb} (largest difference {res['max_error']:.2g}): the report "
+            f"printed it for {_differences_text(diff)}")
+
 
 def report_table(number: str, **params) -> dict:
     """One of the report's tables 2.1 to 2.6, three ways.
@@ -200,16 +320,36 @@ def report_table(number: str, **params) -> dict:
             "derived": evaluate(derived, **params)}
 
 
-def table_markdown(number: str, **params) -> str:
+def _table_symbolic(number):
+    """The report's formula and the energies' matrix behind a table."""
+    name = REPORT_TABLES[number][0]
+    frame, which = _TABLE_FRAMES[name]
+    return (_report_pipeline_cached()[name],
+            matrices(frame, equal_struts=True)[which])
+
+
+def _fixed(v, decimals) -> str:
+    """``v`` with ``decimals`` decimals, as the report prints (``%.1f``);
+    values that round to zero print as ``0``."""
+    if abs(v) < 0.5 * 10.0 ** (-decimals):
+        return "0"
+    return f"{v:.{decimals}f}"
+
+
+def table_markdown(number: str, *, decimals: int = 1, **params) -> str:
     """A report table beside its recomputations, as one Markdown table.
 
     One row per entry of the upper triangle (the matrices are symmetric),
-    three columns: printed, the report's formulas recomputed, the energies.
+    three columns: printed, the report's formulas recomputed, the energies;
+    every number at the report's precision (``%.1f`` in section 2), values
+    that round to zero as ``0``.
 
     Parameters
     ----------
     number : str
         See :func:`report_table`.
+    decimals : int
+        Printed precision of the report (one decimal in section 2).
     **params : float
         See :func:`parameters`.
 
@@ -223,18 +363,28 @@ def table_markdown(number: str, **params) -> str:
     ------
     TypeError, ValueError
         As :func:`report_table`: for a ``number`` that is not a string or
-        not a table, and for bad parameters.
+        not a table, and for bad parameters; for ``decimals`` that is not
+        an integer >= 0.
     """
+    decimals = as_int(decimals, "decimals", minimum=0)
     t = report_table(number, **params)
-    rows = [[f"({i + 1},{j + 1})", t["printed"][i, j], t["reproduced"][i, j],
-             t["derived"][i, j]] for i in range(3) for j in range(i, 3)]
+    rows = [[f"({i + 1},{j + 1})"] + [_fixed(t[key][i, j], decimals) for key in
+                                      ("printed", "reproduced", "derived")]
+            for i in range(3) for j in range(i, 3)]
     return markdown_table(rows, ["entry", "report (printed)",
                                  "report's formula, recomputed",
-                                 "from the energies"], sig=6)
+                                 "from the energies"], align=["l", "r", "r", "r"])
 
 
 def table_agreement(number: str, *, decimals: int = 1, **params) -> str:
     """How the recomputations of a report table agree with it, in words.
+
+    With the parameters the report's tables were computed with
+    (:data:`REPORT_PARAMETERS`), each recomputation agrees with the printed
+    table or not; with other parameters (of which the table depends) the
+    sentence says that they differ, for which parameters the report printed
+    the table, and whether the report's formula and the energies agree with
+    each other at the parameters used.
 
     Parameters
     ----------
@@ -260,10 +410,25 @@ def table_agreement(number: str, *, decimals: int = 1, **params) -> str:
         parameters.
     """
     t = report_table(number, **params)
+    rep_sym, der_sym = _table_symbolic(number)
+    depends = sp.Matrix.hstack(sp.Matrix(rep_sym), sp.Matrix(der_sym))
+    diff = parameter_differences(depends, **params)
+    if not diff:
+        rep = compare(t["reproduced"], t["printed"], decimals=decimals)
+        der = compare(t["derived"], t["printed"], decimals=decimals)
+        return (f"*Table {number}: the report's formula, recomputed, {rep['text']}; "
+                f"the matrix from the energies {der['text']}.*\n")
     rep = compare(t["reproduced"], t["printed"], decimals=decimals)
     der = compare(t["derived"], t["printed"], decimals=decimals)
-    return (f"*Table {number}: the report's formula, recomputed, {rep['text']}; "
-            f"the matrix from the energies {der['text']}.*\n")
+    both = compare(t["derived"], t["reproduced"], decimals=decimals)
+    word = {True: "agrees with", False: "differs from"}
+    return (f"*Table {number} was printed for {_differences_text(diff)}: with "
+            f"this chapter's parameters the report's formula, recomputed, "
+            f"{word[rep['ok']]} the printed table (largest difference "
+            f"{rep['max_error']:.2g}), the matrix from the energies "
+            f"{word[der['ok']]} it ({der['max_error']:.2g}), and the two "
+            f"recomputations {'agree with' if both['ok'] else 'differ from'} each "
+            f"other (largest difference {both['max_error']:.2g}).*\n")
 
 
 def equation_markdown(lhs: str, rhs, label: str | None = None, *,
@@ -309,3 +474,64 @@ def equation_markdown(lhs: str, rhs, label: str | None = None, *,
     body = rhs if isinstance(rhs, str) else sp.latex(rhs, mat_delim="[")
     tail = f" ({label})" if label else ""
     return f"$$\n{lhs} {relation} {body}\n$${tail}\n"
+
+
+class Equation:
+    """A display equation that renders in JupyterLab and on the site.
+
+    Its rich display is LaTeX (``text/latex``, ``$$ ... $$``): JupyterLab
+    typesets it with MathJax, myst-nb makes it a display-math block. Build
+    it with :func:`equation`.
+
+    Parameters
+    ----------
+    latex : str
+        The equation's LaTeX, without delimiters.
+
+    Raises
+    ------
+    TypeError
+        If ``latex`` is not a string.
+    """
+
+    def __init__(self, latex: str):
+        if not isinstance(latex, str):
+            raise TypeError(f"latex must be a str, got {type(latex).__name__}")
+        self.latex = latex
+
+    def _repr_latex_(self):
+        return f"$$\n{self.latex}\n$$"
+
+    def __repr__(self):
+        return self.latex
+
+
+def equation(lhs: str, rhs, *, relation: str = "=") -> Equation:
+    """``lhs = latex(rhs)`` as a displayable equation (the output of a cell).
+
+    Parameters
+    ----------
+    lhs : str
+        LaTeX of the left-hand side.
+    rhs : sympy object, number or str
+        Right-hand side (see :func:`equation_markdown`).
+    relation : str
+        LaTeX of the relation (``"="``, ``r"\\iff"``...).
+
+    Returns
+    -------
+    Equation
+
+    Raises
+    ------
+    TypeError
+        As :func:`equation_markdown`: ``lhs`` or ``relation`` not a string,
+        ``rhs`` neither a string, a sympy object nor a number.
+
+    Examples
+    --------
+    >>> equation("K_{33}", symbols().k * symbols().la ** 2)
+    K_{33} = k l_{a}^{2}
+    """
+    md = equation_markdown(lhs, rhs, relation=relation)
+    return Equation(md.strip()[2:-2].strip())

@@ -256,6 +256,79 @@ def test_table_markdown_states_agreement():
     assert "16912.5" in md and "7500" in md and md.count("\n") == 8
 
 
+def test_table_markdown_prints_the_report_precision():
+    # one decimal (the report's %.1f); exact zeros and rounding noise as 0
+    md = ar.table_markdown("2.4")
+    assert "| (3,3) | 27750.0 | 27750.0 | 18337.5 |" in md
+    assert "| (1,2) | 0 | 0 | 0 |" in md and "e-" not in md
+    assert "| (3,3) | 27750 | 27750 | 18338 |" in ar.table_markdown("2.4", decimals=0)
+
+
+def test_report_parameters_give_the_printed_tables():
+    # REPORT_PARAMETERS are the chapter-1 values; the listed h = 2*1.7 is not
+    for key, val in ar.REPORT_PARAMETERS.items():
+        assert P0[key] == val
+    assert ar.LISTED_PARAMETERS["h"] == pytest.approx(3.4)
+    assert ar.LISTED_PARAMETERS["ha"] == pytest.approx(1.7)
+    for number in ar.REPORT_TABLES:
+        t = ar.report_table(number, **ar.REPORT_PARAMETERS)
+        assert_allclose(t["reproduced"], t["printed"], atol=0.05)
+
+
+def test_parameter_differences():
+    Km = ar.report_formulas()["Km"]          # k1..k3, ha, la
+    assert ar.parameter_differences(Km) == {}
+    assert ar.parameter_differences(Km, **ar.REPORT_PARAMETERS) == {}
+    # h and c do not enter Km: no difference
+    assert ar.parameter_differences(Km, h=3.0, c=500.0) == {}
+    # per-strut symbols count as k without per-strut values
+    assert ar.parameter_differences(Km, k=2e4) == {"k": (2e4, 15e3)}
+    assert ar.parameter_differences(Km, k2=2e4) == {"k2": (2e4, 15e3)}
+    assert ar.parameter_differences(S.ha * S.m, ha=0.0, m=500.0) == {
+        "ha": (0.0, 0.85), "m": (500.0, 400.0)}
+    with pytest.raises(TypeError, match="expr"):
+        ar.parameter_differences(1.0)
+    with pytest.raises(TypeError, match="unknown"):
+        ar.parameter_differences(Km, kk=1.0)
+
+
+def test_table_agreement_says_differs_for_other_parameters():
+    # Table 2.4 depends on k: with k = 2e4 it was printed for other values
+    txt = ar.table_agreement("2.4", k=2e4)
+    assert "printed for k = 15000 (here 20000)" in txt
+    assert "agrees to" not in txt and "differs from the printed table" in txt
+    # K_M(3,3): report's formula k ha + 2 k la = 37000, energies 24450
+    t = ar.report_table("2.4", k=2e4)
+    assert t["reproduced"][2, 2] == pytest.approx(2e4 * (0.85 + 1.0))
+    assert t["derived"][2, 2] == pytest.approx(2e4 * (0.85 ** 2 + 2 * 0.25))
+    assert "the two recomputations differ from each other" in txt
+    # mass tables: the report's formula and the energies still agree
+    assert "recomputations agree with each other" in ar.table_agreement("2.5", ha=1.7)
+    # a parameter the table does not depend on changes nothing
+    assert ar.table_agreement("2.4", h=2.0) == ar.table_agreement("2.4")
+
+
+def test_versus_report():
+    pr = np.array([[1.0, 2.0]])
+    txt = ar.versus_report(pr + 0.01, pr, S.k * S.la, decimals=1)
+    assert txt.startswith("agrees to the printed 1 decimal")
+    txt = ar.versus_report(pr + 1.0, pr, S.k * S.la, decimals=1, la=0.35)
+    assert txt.startswith("differs from it") and "la = 0.5 (here 0.35)" in txt
+    txt = ar.versus_report(pr, pr, S.k * S.la, decimals=1, la=0.35)
+    assert txt.startswith("agrees with it even so")
+
+
+def test_equation_display():
+    eq = ar.equation(r"K_{33}", 2 * S.k * S.la ** 2)
+    assert repr(eq) == r"K_{33} = 2 k l_{a}^{2}"
+    assert eq._repr_latex_() == "$$\nK_{33} = 2 k l_{a}^{2}\n$$"
+    assert "\\iff" in repr(ar.equation("A", "B", relation=r"\iff"))
+    with pytest.raises(TypeError, match="lhs"):
+        ar.equation(S.k, S.k)
+    with pytest.raises(TypeError, match="latex"):
+        ar.Equation(3)
+
+
 # ----------------------------------------------------------------------
 # input validation
 # ----------------------------------------------------------------------
@@ -301,3 +374,33 @@ def test_display_helpers():
         an.solutions_latex("x = 0")
     with pytest.raises(TypeError, match="lhs"):
         ar.equation_markdown(S.k, S.k)
+
+
+# ----------------------------------------------------------------------
+# the report's Fig 2.1, drawn from the model
+# ----------------------------------------------------------------------
+def test_fig_2_1_schematic_collocated_struts():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from decoupling import schematics
+
+    O_K = an.evaluate(an.stiffness_centre(), ha=0.6).ravel()
+    labels = [rf"$\tau_{i}$" for i in (1, 2, 3)]
+    fig = schematics.gravimeter(frames={"{M}": (0, 0), "{K}": tuple(O_K)},
+                                sensors=False, strut_labels=labels, ha=0.6)
+    ax = fig.axes[0]
+    texts = [t.get_text() for t in ax.texts]
+    assert all(lab in texts for lab in labels)
+    assert not any(t.startswith("$F_") for t in texts)
+    assert "{K}" in texts and O_K == pytest.approx([0.0, -0.6])
+    assert not any(t.startswith("$a_") for t in texts)       # no accelerometers
+    plt.close(fig)
+    fig = schematics.gravimeter()                             # default labels
+    assert "$F_1$" in [t.get_text() for t in fig.axes[0].texts]
+    plt.close(fig)
+    with pytest.raises(ValueError, match="strut_labels"):
+        schematics.gravimeter(strut_labels=["a", "b"])
+    with pytest.raises(TypeError, match="strut_labels"):
+        schematics.gravimeter(strut_labels="abc")

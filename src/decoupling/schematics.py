@@ -49,8 +49,8 @@ import numpy as np
 from ._figures import as_dict as _as_dict
 from ._figures import fig_ax as _fig_ax
 from .plots import LABELS as _LABELS
-from ._validate import (as_array, as_bool, as_nonnegative, as_positive,
-                        as_real)
+from ._validate import (as_array, as_bool, as_names, as_nonnegative,
+                        as_positive, as_real)
 
 __all__ = [
     "block_diagram",
@@ -772,7 +772,7 @@ def _dim(ax, p0, p1, text, *, offset=(0, 0), fontsize=8, color="0.35"):
 
 
 def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
-               **overrides):
+               strut_labels=None, **overrides):
     """The gravimeter drawn from its model (report's Figs 1.1, 1.20-1.24).
 
     The body ``l x h`` centred on its centre of mass, the three struts
@@ -793,6 +793,10 @@ def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
         Add the dimensions (``l, h, la, ha``) and the signal names.
     sensors : bool
         Draw the accelerometers.
+    strut_labels : list of 3 str, optional
+        Labels of the struts' actuators (mathtext), default
+        ``$F_1$, $F_2$, $F_3$``; e.g. ``$\\tau_1$, ...`` for the report's
+        section 2.
     **overrides : float
         Gravimeter parameters (``la=0.35``, ``ha=0``...), see
         :func:`decoupling.plants.gravimeter_parameters`.
@@ -806,11 +810,13 @@ def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
     TypeError
         For an unknown or non-numeric parameter, ``frames`` that is not a
         dict, a non-numeric frame origin, ``annotate`` or ``sensors`` not a
-        bool, or ``ax`` that is not an Axes.
+        bool, ``strut_labels`` not a list of strings, or ``ax`` that is not
+        an Axes.
     ValueError
         For a bad parameter value (see
-        :func:`decoupling.plants.gravimeter_parameters`) or a frame origin
-        that is not a finite pair [m].
+        :func:`decoupling.plants.gravimeter_parameters`), a frame origin
+        that is not a finite pair [m], or ``strut_labels`` without 3
+        entries.
     """
     from matplotlib.patches import Rectangle
 
@@ -827,6 +833,8 @@ def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
     frames = {str(k): _point(v, f"frames[{k!r}]") for k, v in frames.items()}
     annotate = as_bool(annotate, "annotate")
     sensors = as_bool(sensors, "sensors")
+    strut_labels = as_names(strut_labels, 3, "strut_labels") or \
+        [f"$F_{i + 1}$" for i in range(3)]
     fig, ax = _fig_ax(ax, figsize=(4.2 + 2.2 * l, 4.2 + 2.2 * h))
     ax.add_patch(Rectangle((-l / 2, -h / 2), l, h, fc="0.92", ec="k", lw=1.5,
                            zorder=1))
@@ -834,7 +842,7 @@ def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
     sc = min(l, h)
     for i, (b, s) in enumerate(zip(model.actuator_points, model.actuator_dirs)):
         g = b - deq * s
-        _strut_symbol(ax, g, b, scale=1.0, label=f"$F_{i + 1}$" if annotate else None)
+        _strut_symbol(ax, g, b, scale=1.0, label=strut_labels[i] if annotate else None)
         _ground(ax, g, s, length=0.3)
     if sensors:
         # the accelerometers sit on the body: their box is drawn inside it,

@@ -675,19 +675,25 @@ def _actuator(ax, p0, p1, width=0.03, color="C3", lw=1.0, label=None,
 
 
 def _strut_symbol(ax, p_ground, p_body, *, scale=1.0, label=None,
-                  annotate=False, fontsize=8, k=None, c=None):
-    """Spring, damper and actuator in parallel between two end plates."""
+                  annotate=False, fontsize=8, k=None, c=None, side=0):
+    """Spring, damper and actuator in parallel between two end plates.
+
+    ``side`` (-1, 0 or 1) shifts the three elements by one element spacing
+    to one side of the strut's axis (the joints stay on it), so that the
+    symbols of two struts that share a corner do not overlap.
+    """
     pg, pb = np.asarray(p_ground, float), np.asarray(p_body, float)
     d = pb - pg
     L = np.linalg.norm(d)
     t, nrm = d / L, np.array([-d[1], d[0]]) / L
     gap = 0.09 * scale
     e0, e1 = pg + 0.12 * L * t, pb - 0.12 * L * t
-    # end plates and the stems to the joints
+    # end plates (spanning the shifted elements and the axis) and the stems
     for e, p in ((e0, pg), (e1, pb)):
-        ax.plot(*np.array([e + 1.25 * gap * nrm, e - 1.25 * gap * nrm]).T,
-                color="k", lw=1.4)
+        ax.plot(*np.array([e + (side + 1.25) * gap * nrm,
+                           e + (side - 1.25) * gap * nrm]).T, color="k", lw=1.4)
         ax.plot(*np.array([p, e]).T, color="k", lw=1.2)
+    e0, e1 = e0 + side * gap * nrm, e1 + side * gap * nrm
     # spring (+nrm), damper (centre), actuator (-nrm)
     spring = _zigzag(e0 + gap * nrm, e1 + gap * nrm, n=4, width=0.025 * scale,
                      lead=0.15)
@@ -741,12 +747,14 @@ def _frame(ax, origin, name, *, size=0.22, color="C0", rz=True, fontsize=10,
         ax.text(*(o + (size + 0.05) * np.array(d)), f"${lab}$", color=color,
                 fontsize=fontsize - 1, ha="center", va="center", zorder=6)
     if rz:
+        # the arc runs counter-clockwise from 15 to 290 deg; the head sits at
+        # its 290 deg end and points along the counter-clockwise tangent
         r = 0.45 * size
         ax.add_patch(Arc(o, 2 * r, 2 * r, theta1=15, theta2=290, color=color,
                          lw=1.0, zorder=6))
         end = o + r * np.array([np.cos(np.radians(290)), np.sin(np.radians(290))])
-        tang = np.array([np.sin(np.radians(290)), -np.cos(np.radians(290))])
-        ax.annotate("", xy=end - 0.001 * tang, xytext=end - 0.05 * tang,
+        tang = np.array([-np.sin(np.radians(290)), np.cos(np.radians(290))])
+        ax.annotate("", xy=end + 0.05 * tang, xytext=end,
                     arrowprops=dict(arrowstyle="-|>", color=color, lw=1.0,
                                     shrinkA=0, shrinkB=0, mutation_scale=8),
                     zorder=6)
@@ -834,7 +842,14 @@ def gravimeter(*, frames=None, ax=None, annotate=True, sensors=True,
     sc = min(l, h)
     for i, (b, s) in enumerate(zip(model.actuator_points, model.actuator_dirs)):
         g = b - deq * s
-        _strut_symbol(ax, g, b, scale=1.0, label=f"$F_{i + 1}$" if annotate else None)
+        # the elements of a strut are drawn on the side of its axis that
+        # faces the centre of the body: struts meeting at a corner (la = l/2,
+        # ha = h/2) then do not overlap
+        nrm = np.array([-s[1], s[0]])
+        toward = -float(np.dot(b, nrm))
+        side = 0 if abs(toward) < 1e-9 else int(np.sign(toward))
+        _strut_symbol(ax, g, b, scale=1.0, label=f"$F_{i + 1}$" if annotate else None,
+                      side=side)
         _ground(ax, g, s, length=0.3)
     if sensors:
         # the accelerometers sit on the body: their box is drawn inside it,

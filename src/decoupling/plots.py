@@ -22,7 +22,7 @@ from ._figures import check_fig as _check_fig
 from ._figures import fig_ax as _fig_ax
 from ._freqresp import freqresp
 from ._validate import (as_array, as_bool, as_frequencies, as_int, as_names,
-                        as_positive)
+                        as_positive, as_real)
 
 __all__ = [
     "LABELS",
@@ -126,6 +126,19 @@ def _as_lim(lim, name):
     return lo, hi
 
 
+def _as_linear_lim(lim, name):
+    """Limits of a linear axis: None, or ``(lo, hi)`` with ``lo < hi``."""
+    if lim is None:
+        return None
+    if isinstance(lim, (str, bytes)) or not hasattr(lim, "__len__") \
+            or len(lim) != 2:
+        raise TypeError(f"{name} must be a pair (lo, hi), got {lim!r}")
+    lo, hi = as_real(lim[0], name), as_real(lim[1], name)
+    if not lo < hi:
+        raise ValueError(f"{name} must be (lo, hi) with lo < hi, got {lim!r}")
+    return lo, hi
+
+
 def _as_channels(channels):
     """A non-empty list of ``(output, input)`` pairs of indices >= 0."""
     if isinstance(channels, (str, bytes)):
@@ -173,7 +186,7 @@ def _square_response(H, name):
 
 
 def bode_matrix(f, G, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
-                inputs=None, outputs=None):
+                inputs=None, outputs=None, xlim=None, ylim=None):
     """Magnitude (and phase) of every element of a MIMO plant, one axis each.
 
     Parameters
@@ -191,6 +204,11 @@ def bode_matrix(f, G, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
     inputs, outputs : list of str, optional
         Signal names for the titles, ``m`` and ``p`` of them (default: the
         system's names).
+    xlim : (float, float), optional
+        Frequency span shown [Hz], ``0 < lo < hi`` (default: matplotlib's).
+    ylim : (float, float), optional
+        Magnitude limits of every panel, ``0 < lo < hi`` (default: from
+        the smallest non-zero to the largest magnitude).
 
     Returns
     -------
@@ -201,17 +219,21 @@ def bode_matrix(f, G, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
     TypeError
         If ``f`` or ``G`` is not real/complex numeric (``f`` complex), ``G``
         is neither a state-space system nor an array, ``phase`` is not a
-        bool, ``fig`` is not a Figure, or a name is not a string.
+        bool, ``fig`` is not a Figure, a name is not a string, or ``xlim``
+        or ``ylim`` is not a pair.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, the response is
         not 3-D or not finite, its number of frequencies differs from
-        ``f``'s, ``inputs``/``outputs`` do not hold ``m``/``p`` names, or
-        ``2 pi f`` hits a pole of ``G`` (see :func:`decoupling.freqresp`).
+        ``f``'s, ``inputs``/``outputs`` do not hold ``m``/``p`` names,
+        ``xlim``/``ylim`` is not ``0 < lo < hi``, or ``2 pi f`` hits a pole
+        of ``G`` (see :func:`decoupling.freqresp`).
     """
     import matplotlib.pyplot as plt
 
     f = as_frequencies(f, "f", unit="Hz")
     phase = as_bool(phase, "phase")
+    xlim = _as_lim(xlim, "xlim")
+    ylim = _as_lim(ylim, "ylim")
     fig = _check_fig(fig)
     if hasattr(G, "A"):
         H = freqresp(G, 2 * np.pi * f)
@@ -243,7 +265,9 @@ def bode_matrix(f, G, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
             else:
                 ax.set_xscale("log")
                 ax.set_yscale("log")
-            ax.set_ylim(lo / 2, hi * 2)
+            ax.set_ylim(*(ylim or (lo / 2, hi * 2)))
+            if xlim:
+                ax.set_xlim(*xlim)
             if r == 0:
                 ax.set_title(f"from {inputs[j]}", fontsize=8)
             if j == 0:
@@ -266,7 +290,8 @@ def bode_matrix(f, G, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
 
 
 def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
-                 title=None, diag_colors=None, ylim=None, legend=True):
+                 title=None, diag_colors=None, ylim=None, legend=True,
+                 xlim=None, offdiag_label="off-diagonal terms"):
     """Diagonal elements (coloured) against all off-diagonal ones (grey).
 
     Parameters
@@ -289,6 +314,12 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
         Magnitude limits, ``0 < lo < hi``.
     legend : bool
         Draw the legend.
+    xlim : (float, float), optional
+        Frequency span shown [Hz], ``0 < lo < hi`` (default: ``f``'s).
+    offdiag_label : str
+        Legend entry of the off-diagonal terms. If every off-diagonal
+        element is zero (none is drawn), the legend still names them,
+        followed by ``": all zero"``.
 
     Returns
     -------
@@ -298,15 +329,16 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
     ------
     TypeError
         If ``f`` or ``H`` is not numeric (``f`` complex), ``ax`` is not an
-        Axes, a label is not a string, ``diag_colors`` is not a list,
-        ``ylim`` is not a pair or ``legend`` not a bool.
+        Axes, a label or ``offdiag_label`` is not a string,
+        ``diag_colors`` is not a list, ``xlim`` or ``ylim`` is not a pair
+        or ``legend`` not a bool.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, ``H`` is not 3-D
         or not finite, its number of frequencies differs from ``f``'s,
         ``labels`` or ``diag_colors`` do not have one entry per diagonal
-        element, ``ylim`` is not ``0 < lo < hi``, or ``2 pi f`` hits a pole
-        of the system (see :func:`decoupling.freqresp`); matplotlib raises
-        ``ValueError`` for an invalid colour.
+        element, ``xlim``/``ylim`` is not ``0 < lo < hi``, or ``2 pi f``
+        hits a pole of the system (see :func:`decoupling.freqresp`);
+        matplotlib raises ``ValueError`` for an invalid colour.
     """
     f = as_frequencies(f, "f", unit="Hz")
     if hasattr(H, "A"):
@@ -325,7 +357,11 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
             raise ValueError(f"diag_colors must have {n} colours (one per "
                              f"diagonal element), got {len(diag_colors)}")
     ylim = _as_lim(ylim, "ylim")
+    xlim = _as_lim(xlim, "xlim")
     legend = as_bool(legend, "legend")
+    if not isinstance(offdiag_label, str):
+        raise TypeError(f"offdiag_label must be a str, got "
+                        f"{type(offdiag_label).__name__}")
     fig, ax = _fig_ax(ax)
     first = True
     largest = float(np.abs(H).max())
@@ -334,7 +370,7 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
             if i != j and not _is_zero(np.abs(H[:, i, j]), largest):
                 ax.loglog(f, np.abs(H[:, i, j]), color=(0.5, 0.5, 0.5),
                           alpha=0.35, lw=0.9,
-                          label="off-diagonal terms" if first else None)
+                          label=offdiag_label if first else None)
                 first = False
     for i in range(n):
         lab = labels[i] if labels else f"$G({i + 1},{i + 1})$"
@@ -342,13 +378,20 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
         ax.loglog(f, np.abs(H[:, i, i]), label=lab, **kw)
     ax.set_xlabel(LABELS["freq"])
     ax.set_ylabel(ylabel)
-    ax.set_xlim(f[0], f[-1])
+    ax.set_xlim(*(xlim or (f[0], f[-1])))
     if ylim:
         ax.set_ylim(*ylim)
     if title:
         ax.set_title(title)
     if legend:
-        ax.legend(loc="best", ncol=2)
+        handles, texts = ax.get_legend_handles_labels()
+        if first and p * m > 1:            # every off-diagonal element is zero
+            from matplotlib.lines import Line2D
+
+            handles.insert(0, Line2D([], [], color=(0.5, 0.5, 0.5), alpha=0.35,
+                                     lw=0.9))
+            texts.insert(0, f"{offdiag_label}: all zero")
+        ax.legend(handles, texts, loc="best", ncol=2)
     return fig
 
 
@@ -468,7 +511,7 @@ def rga_elements(f, plants, *, fig=None, ylim=(1e-5, 1e1)):
     return fig
 
 
-def rga_number(f, numbers, *, ax=None):
+def rga_number(f, numbers, *, ax=None, ylim=None):
     """RGA-number of several plants over frequency.
 
     Parameters
@@ -480,6 +523,8 @@ def rga_number(f, numbers, *, ax=None):
         :func:`decoupling.metrics.rga_number`).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on (default: a new figure).
+    ylim : (float, float), optional
+        Limits of the RGA-number axis, ``0 < lo < hi``.
 
     Returns
     -------
@@ -489,25 +534,30 @@ def rga_number(f, numbers, *, ax=None):
     ------
     TypeError
         If ``f`` or an RGA-number array is not real and numeric,
-        ``numbers`` is not a dict or ``ax`` is not an Axes.
+        ``numbers`` is not a dict, ``ax`` is not an Axes or ``ylim`` not a
+        pair.
     ValueError
-        If ``f`` is empty, not 1-D, negative or not finite, or an
-        RGA-number array is not finite or not of shape ``(N,)``.
+        If ``f`` is empty, not 1-D, negative or not finite, an RGA-number
+        array is not finite or not of shape ``(N,)``, or ``ylim`` is not
+        ``0 < lo < hi``.
     """
     f = as_frequencies(f, "f", unit="Hz")
     numbers = {name: as_array(r, f"numbers[{name!r}]", shape=(f.size,))
                for name, r in _as_dict(numbers, "numbers").items()}
+    ylim = _as_lim(ylim, "ylim")
     fig, ax = _fig_ax(ax)
     for name, r in numbers.items():
         ax.loglog(f, r, label=name)
     ax.set_xlabel(LABELS["freq"])
     ax.set_ylabel(LABELS["rga_number"])
     ax.set_xlim(f[0], f[-1])
+    if ylim:
+        ax.set_ylim(*ylim)
     ax.legend(loc="best")
     return fig
 
 
-def loop_gains(f, gains, *, ax=None, fc=None):
+def loop_gains(f, gains, *, ax=None, fc=None, phase=False, ylim=None):
     """Diagonal elements of loop gains (magnitude), with the crossover.
 
     Parameters
@@ -520,6 +570,11 @@ def loop_gains(f, gains, *, ax=None, fc=None):
         Axes to draw on (default: a new figure).
     fc : float, optional
         Crossover frequency [Hz] to mark, > 0.
+    phase : bool
+        Add a phase panel [deg] under the magnitude (a new figure: ``ax``
+        must then be None).
+    ylim : (float, float), optional
+        Limits of the magnitude axis, ``0 < lo < hi``.
 
     Returns
     -------
@@ -529,11 +584,13 @@ def loop_gains(f, gains, *, ax=None, fc=None):
     ------
     TypeError
         If ``f`` or a loop gain is not numeric (``f`` complex), ``gains`` is
-        not a dict, ``ax`` is not an Axes or ``fc`` not a real number.
+        not a dict, ``ax`` is not an Axes, ``fc`` not a real number,
+        ``phase`` not a bool or ``ylim`` not a pair.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, a loop gain is
         not ``(N, n, n)``, not finite or has not one matrix per frequency,
-        or ``fc`` is not positive and finite.
+        ``fc`` is not positive and finite, ``ylim`` is not ``0 < lo < hi``,
+        or ``phase`` is True and ``ax`` is given.
     """
     f = as_frequencies(f, "f", unit="Hz")
     data = {}
@@ -542,19 +599,43 @@ def loop_gains(f, gains, *, ax=None, fc=None):
         _check_n(f, L, f"gains[{name!r}]")
         data[name] = L
     fc = None if fc is None else as_positive(fc, "fc")
-    fig, ax = _fig_ax(ax)
+    phase = as_bool(phase, "phase")
+    ylim = _as_lim(ylim, "ylim")
+    if phase:
+        import matplotlib.pyplot as plt
+
+        if ax is not None:
+            raise ValueError("phase=True draws two panels in a new figure: "
+                             "ax must be None")
+        fig = plt.figure(figsize=(7, 5.2))
+        ax, ax_p = fig.subplots(2, 1, sharex=True,
+                                gridspec_kw={"height_ratios": [2, 1]})
+    else:
+        fig, ax = _fig_ax(ax)
     styles = ["-", "--", ":", "-."]
     for k, (name, L) in enumerate(data.items()):
         for i in range(L.shape[1]):
             ax.loglog(f, np.abs(L[:, i, i]), color=f"C{i}", ls=styles[k % 4],
                       label=f"{name} $L_{{{i + 1}{i + 1}}}$")
+            if phase:
+                ax_p.semilogx(f, np.degrees(np.angle(L[:, i, i])), color=f"C{i}",
+                              ls=styles[k % 4])
     ax.axhline(1.0, color="k", lw=0.8)
     if fc:
         ax.axvline(fc, color="k", ls="--", lw=0.8)
     ax.set_xlabel(LABELS["freq"])
     ax.set_ylabel(LABELS["loop"])
     ax.set_xlim(f[0], f[-1])
+    if ylim:
+        ax.set_ylim(*ylim)
     ax.legend(loc="best", ncol=2)
+    if phase:
+        ax.set_xlabel("")
+        ax_p.set_ylim(-180, 180)
+        ax_p.set_yticks([-180, -90, 0, 90, 180])
+        ax_p.set_xlabel(LABELS["freq"])
+        ax_p.set_ylabel(LABELS["phase"])
+        fig.tight_layout()
     return fig
 
 
@@ -571,19 +652,28 @@ def _channel_responses(f, responses, channels):
     return data
 
 
-def _draw_channels(axes, f, data, channels, labels):
-    """One panel per channel: the magnitude of every response, log-log."""
+def _draw_channels(axes, f, data, channels, labels, xlim=None):
+    """One panel per channel: the magnitude of every response, log-log; a
+    response that is zero in a channel (:data:`ZERO_RELATIVE` of the largest
+    magnitude drawn) is left out of its panel."""
+    largest = max(float(np.abs(H[:, i, j]).max()) for H in data.values()
+                  for i, j in channels)
     for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
         for k, (name, H) in enumerate(data.items()):
-            ax.loglog(f, np.abs(H[:, i, j]), color=f"C{k}", label=name)
+            mag = np.abs(H[:, i, j])
+            if _is_zero(mag, largest):
+                ax.set_xscale("log")
+                ax.set_yscale("log")
+                continue
+            ax.loglog(f, mag, color=f"C{k}", label=name)
         ax.set_xlabel(LABELS["freq"])
-        ax.set_xlim(f[0], f[-1])
+        ax.set_xlim(*(xlim or (f[0], f[-1])))
         if labels:
             ax.set_title(labels[a])
 
 
 def transmissibility(f, responses, *, channels, labels=None, fig=None,
-                     ylim=(1e-4, 1e2)):
+                     ylim=(1e-4, 1e2), xlim=None):
     """Transmissibility (absolute payload motion / ground motion) panels.
 
     Parameters
@@ -601,6 +691,8 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
         Figure to draw in (default: a new one).
     ylim : (float, float)
         Limits of the transmissibility axis, ``0 < lo < hi``.
+    xlim : (float, float), optional
+        Frequency span shown [Hz], ``0 < lo < hi`` (default: ``f``'s).
 
     Returns
     -------
@@ -612,12 +704,12 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
         If ``f`` or a response is not numeric (``f`` complex),
         ``responses`` is not a dict, ``channels`` is not a list of integer
         pairs, a label is not a string, ``fig`` is not a Figure or ``ylim``
-        not a pair.
+        or ``xlim`` not a pair.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, a response is
         not 3-D, not finite or has not one matrix per frequency,
         ``channels`` is empty or has a pair out of range, ``labels`` does
-        not have one entry per channel, or ``ylim`` is not
+        not have one entry per channel, or ``ylim``/``xlim`` is not
         ``0 < lo < hi``.
     """
     import matplotlib.pyplot as plt
@@ -627,11 +719,12 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
     data = _channel_responses(f, responses, channels)
     labels = as_names(labels, len(channels), "labels")
     ylim = _as_lim(ylim, "ylim")
+    xlim = _as_lim(xlim, "xlim")
     fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(3.3 * len(channels), 3.4))
     axes = fig.subplots(1, len(channels), sharey=True, squeeze=False)[0]
-    _draw_channels(axes, f, data, channels, labels)
+    _draw_channels(axes, f, data, channels, labels, xlim)
     for ax in axes:
         ax.set_ylim(*ylim)
     axes[0].set_ylabel(LABELS["transmissibility"])
@@ -641,7 +734,7 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
 
 
 def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
-                    ylim=None):
+                    ylim=None, xlim=None):
     """Magnitude of chosen elements of several responses, one panel each.
 
     Like :func:`transmissibility`, but every panel has its own y label, for
@@ -664,6 +757,8 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
         Figure to draw in (default: a new one).
     ylim : (float, float), optional
         Magnitude limits, ``0 < lo < hi``.
+    xlim : (float, float), optional
+        Frequency span shown [Hz], ``0 < lo < hi`` (default: ``f``'s).
 
     Returns
     -------
@@ -675,13 +770,13 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
         If ``f`` or a response is not numeric (``f`` complex),
         ``responses`` is not a dict, ``channels`` is not a list of integer
         pairs, a label is not a string, ``fig`` is not a Figure or ``ylim``
-        not a pair.
+        or ``xlim`` not a pair.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, a response is
         not 3-D, not finite or has not one matrix per frequency,
         ``channels`` is empty or has a pair out of range, ``ylabels`` (or
-        ``labels``) does not have one entry per channel, or ``ylim`` is not
-        ``0 < lo < hi``.
+        ``labels``) does not have one entry per channel, or ``ylim``/``xlim``
+        is not ``0 < lo < hi``.
     """
     import matplotlib.pyplot as plt
 
@@ -694,11 +789,12 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
     labels = as_names(labels, len(channels), "labels")
     data = _channel_responses(f, responses, channels)
     ylim = _as_lim(ylim, "ylim")
+    xlim = _as_lim(xlim, "xlim")
     fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(3.5 * len(channels), 3.4))
     axes = fig.subplots(1, len(channels), squeeze=False)[0]
-    _draw_channels(axes, f, data, channels, labels)
+    _draw_channels(axes, f, data, channels, labels, xlim)
     for ax, yl in zip(axes, ylabels):
         ax.set_ylabel(yl)
         if ylim:
@@ -709,7 +805,8 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
 
 
 def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
-                      fig=None, ylim=None):
+                      fig=None, ylim=None, phase_ylim=(-200, 200),
+                      offdiag_label="off-diagonal terms"):
     """Magnitude of diagonal vs off-diagonal elements, and the diagonal phase.
 
     Parameters
@@ -726,6 +823,10 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
         Figure to draw in (default: a new one).
     ylim : (float, float), optional
         Magnitude limits, ``0 < lo < hi``.
+    phase_ylim : (float, float)
+        Limits of the phase axis [deg], ``lo < hi``.
+    offdiag_label : str
+        Legend entry of the off-diagonal terms (see :func:`diag_offdiag`).
 
     Returns
     -------
@@ -735,14 +836,16 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
     Raises
     ------
     TypeError
-        If ``f`` or ``H`` is not numeric (``f`` complex), a label is not a
-        string, ``fig`` is not a Figure or ``ylim`` not a pair.
+        If ``f`` or ``H`` is not numeric (``f`` complex), a label or
+        ``offdiag_label`` is not a string, ``fig`` is not a Figure or
+        ``ylim``/``phase_ylim`` not a pair.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, ``H`` is not 3-D
         or not finite, its number of frequencies differs from ``f``'s,
         ``labels`` does not have one entry per diagonal element, ``ylim``
-        is not ``0 < lo < hi``, or ``2 pi f`` hits a pole of the system
-        (see :func:`decoupling.freqresp`).
+        is not ``0 < lo < hi``, ``phase_ylim`` not ``lo < hi``, or
+        ``2 pi f`` hits a pole of the system (see
+        :func:`decoupling.freqresp`).
     """
     import matplotlib.pyplot as plt
 
@@ -753,18 +856,21 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
     _check_n(f, H)
     labels = as_names(labels, min(H.shape[1], H.shape[2]), "labels")
     ylim = _as_lim(ylim, "ylim")
+    phase_ylim = _as_linear_lim(phase_ylim, "phase_ylim")
     fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(7, 5.2))
     ax_m, ax_p = fig.subplots(2, 1, sharex=True,
                               gridspec_kw={"height_ratios": [2, 1]})
-    diag_offdiag(f, H, ax=ax_m, labels=labels, ylabel=ylabel, ylim=ylim)
+    diag_offdiag(f, H, ax=ax_m, labels=labels, ylabel=ylabel, ylim=ylim,
+                 offdiag_label=offdiag_label)
     ax_m.set_xlabel("")
     n = min(H.shape[1], H.shape[2])
     for i in range(n):
         ax_p.semilogx(f, np.degrees(np.angle(H[:, i, i])))
-    ax_p.set_ylim(-200, 200)
-    ax_p.set_yticks([-180, -90, 0, 90, 180])
+    ax_p.set_ylim(*phase_ylim)
+    ax_p.set_yticks([v for v in (-180, -90, 0, 90, 180)
+                     if phase_ylim[0] <= v <= phase_ylim[1]])
     ax_p.set_xlabel(LABELS["freq"])
     ax_p.set_ylabel(LABELS["phase"])
     fig.tight_layout()

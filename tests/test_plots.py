@@ -93,3 +93,41 @@ def test_plot_rejects_mismatched_frequencies(name, data):
     call, _ = CASES[name]
     with pytest.raises(ValueError):
         call(data, F[:-5])
+
+
+def test_limits_and_phase_options(data):
+    """xlim/ylim are honoured; loop_gains(phase=True) adds a phase panel."""
+    fig = plots.bode_matrix(F, data["HG"], xlim=(0.2, 20), ylim=(1e-4, 1))
+    assert all(a.get_xlim() == (0.2, 20) and a.get_ylim() == (1e-4, 1) for a in fig.axes)
+    ax = plots.diag_offdiag(F, data["Hx"], xlim=(0.5, 50)).axes[0]
+    assert ax.get_xlim() == (0.5, 50)
+    assert plots.rga_number(F, data["rgan"], ylim=(1e-9, 1e3)).axes[0].get_ylim() == (1e-9, 1e3)
+    fig = plots.loop_gains(F, data["L"], fc=10.0, phase=True, ylim=(1e-2, 1e3))
+    mag, ph = fig.axes
+    assert mag.get_ylim() == (1e-2, 1e3) and ph.get_ylim() == (-180, 180)
+    assert ph.get_ylabel() == plots.LABELS["phase"] and len(ph.lines) == 3
+    with pytest.raises(ValueError, match="ax"):
+        plots.loop_gains(F, data["L"], phase=True, ax=plt.subplots()[1])
+    fig = plots.diag_offdiag_bode(F, data["Hs"], phase_ylim=(-180, 180))
+    assert fig.axes[1].get_ylim() == (-180, 180)
+    with pytest.raises(ValueError, match="phase_ylim"):
+        plots.diag_offdiag_bode(F, data["Hs"], phase_ylim=(180, -180))
+    fig = plots.transmissibility(F, data["T"], channels=[(0, 0)], xlim=(0.3, 30))
+    assert fig.axes[0].get_xlim() == (0.3, 30)
+
+
+def test_zero_elements_are_left_out_but_named():
+    """Exactly zero off-diagonal terms: nothing drawn, the legend says so;
+    a zero channel of a response is left out of its panel."""
+    H = np.zeros((F.size, 2, 2), complex)
+    H[:, 0, 0], H[:, 1, 1] = 1.0 / (1 + 1j * F), 2.0
+    ax = plots.diag_offdiag(F, H, offdiag_label="$G(i,j)$").axes[0]
+    assert len(ax.lines) == 2
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts[0] == "$G(i,j)$: all zero"
+    H[:, 0, 1] = 1e-3
+    ax = plots.diag_offdiag(F, H, offdiag_label="$G(i,j)$").axes[0]
+    assert len(ax.lines) == 3 and "$G(i,j)$" in [t.get_text() for t in ax.get_legend().get_texts()]
+    fig = plots.response_panels(F, {"a": H, "b": H * [[1, 0], [0, 1]]}, channels=[(0, 1)],
+                                ylabels=["[-]"])
+    assert [ln.get_label() for ln in fig.axes[0].lines] == ["a"]

@@ -134,8 +134,9 @@ def test_closed_loops_stable(setup, moved):
         assert _max_real_pole(design.close_loop(Gd, K)) < -0.05
 
 
-def test_report_untransposed_controller_is_not_the_designed_one(setup):
-    """Slip (a): -pinv(Jt)*K*pinv(Ja) destabilises the loop (our convention)."""
+def test_untransposed_controller_is_not_the_designed_one(setup):
+    """The transpose of pinv(Jt') matters: -pinv(Jt)*K*pinv(Ja) (not the
+    report's code, which has the transpose) destabilises the loop."""
     m, G = setup["m"], setup["G"]
     K_bad = design.jacobian_controller(setup["Kc"], m.J_sensors, m.J_actuators.T,
                                        inputs=list(G.output_labels),
@@ -184,7 +185,7 @@ def test_gkm_diagonal_at_all_frequencies_when_ha_zero():
                                                 m.stiffness), 0.0, atol=1e-12)
     H = freqresp(decouple.jacobian_decoupled_plant(G, m.J_sensors, m.J_actuators), W)
     assert np.all(_offdiag_ratio(H) < 1e-10)
-    # slip (e): the report's pinv(JMt) without transpose is not diagonal
+    # the transpose of pinv(JMt') matters: without it the plant is not diagonal
     assert np.abs(m.J_actuators - m.J_actuators.T).max() > 1
     H_r = freqresp(decouple.jacobian_decoupled_plant(G, m.J_sensors,
                                                      m.J_actuators.T), W)
@@ -291,3 +292,53 @@ def test_strut_labels_carry_the_values():
     fig = schematics.strut(c=500.0)
     texts = " ".join(t.get_text() for t in fig.axes[0].texts)
     assert "500 N/(m/s)" in texts and "15000 N/m" in texts
+
+
+def _frame_rz_arrows(fig, origin, radius):
+    """(tail, head) of the arrows drawn on the Rz arc of a frame."""
+    out = []
+    for t in fig.axes[0].texts:
+        if getattr(t, "arrow_patch", None) is None or t.get_text():
+            continue
+        tail, head = np.asarray(t.xyann, float), np.asarray(t.xy, float)
+        if abs(np.linalg.norm(tail - origin) - radius) < 1e-9:
+            out.append((tail, head))
+    return out
+
+
+def test_frame_rz_arrow_is_counter_clockwise():
+    """The Rz arc of every frame ends in a counter-clockwise arrow head."""
+    for kw, frames in (({}, {"{M}": (0.0, 0.0)}),
+                       ({"ha": 0.0}, {"{M}": (0.0, 0.0), "{O}": (0.1, -0.3)})):
+        fig = schematics.gravimeter(frames=frames, **kw)
+        p = plants.gravimeter_parameters(**kw)
+        r = 0.45 * 0.22 * min(p["l"], p["h"])
+        for o in frames.values():
+            arrows = _frame_rz_arrows(fig, np.asarray(o), r)
+            assert len(arrows) == 1
+            tail, head = arrows[0]
+            radial, along = tail - np.asarray(o), head - tail
+            assert radial[0] * along[1] - radial[1] * along[0] > 0   # z-component > 0
+        plt.close(fig)
+
+
+def test_struts_1_and_2_do_not_overlap_at_the_corner():
+    """With la = l/2 and ha = h/2 both struts start at the bottom-left corner:
+    strut 1 draws its elements above its axis, strut 2 to the right of its."""
+    p = plants.gravimeter_parameters()
+    l, h, deq = p["l"], p["h"], p["deq"]
+    fig = schematics.gravimeter()
+    pts = np.vstack([np.column_stack(ln.get_data()) for ln in fig.axes[0].lines
+                     if len(ln.get_xdata())])
+    x0, y0 = -l / 2, -h / 2                           # the shared corner
+    inner = 0.12 * deq + 1e-6                         # between the end plates
+    # each strut's elements lie on one side of its axis (they may reach over it
+    # by the half-width of a symbol, 0.025 m, never by a whole element, 0.09 m)
+    s1 = pts[(pts[:, 0] > x0 - deq + inner) & (pts[:, 0] < x0 - 0.03)
+             & (pts[:, 1] > y0 - 0.15) & (pts[:, 1] < y0 + 0.3)]
+    s2 = pts[(pts[:, 1] > y0 - deq + inner) & (pts[:, 1] < y0 - 0.03)
+             & (pts[:, 0] > x0 - 0.18) & (pts[:, 0] < x0 + 0.3)]
+    assert s1.size and s2.size
+    assert s1[:, 1].min() > y0 - 0.03                 # strut 1: above y = -h/2
+    assert s2[:, 0].min() > x0 - 0.03                 # strut 2: right of x = -l/2
+    plt.close(fig)

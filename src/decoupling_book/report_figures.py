@@ -75,50 +75,80 @@ class ReportFigure:
 #: The report's figures, by number ("1.4" is the 4th figure of chapter 1).
 FIGURES = {
     # ---- chapter 1 --------------------------------------------------
+    # read from figs/*.png (spans, limits and legends) and the plotting code of
+    # index.org (freqs = logspace(-1, 3) Hz up to section 1.10, then
+    # logspace(-2, 2) Hz); "Magnitude" axes name no unit in the report, the
+    # book's must (m/s^2/N)
     "1.1": ReportFigure("gravimeter_model", "schematic", 'Model of the gravimeter'),
     "1.2": ReportFigure("leg_model", "schematic", 'Model of the struts'),
     "1.3": ReportFigure("gravimeter_plant_schematic", "schematic", 'Schematic of the gravimeter plant'),
     "1.4": ReportFigure("open_loop_tf", "plot", 'Open Loop Transfer Function from 3 Actuators to 4 Accelerometers',
-                  x=None, y=None),
+                  x=(0.1, 20.0), y=(1e-4, 1.0), yunit="m/s$^2$/N", panels=12),
     "1.5": ReportFigure("gravimeter_decouple_jacobian", "schematic", 'Decoupled plant G_x using the Jacobian matrix J'),
     "1.6": ReportFigure("gravimeter_jacobian_plant", "plot", 'Diagonal and off-diagonal elements of G_x',
-                  x=None, y=None),
+                  x=(0.1, 1000.0), y=(1e-8, 1.0), yunit="m/s$^2$/N",
+                  legend=("G_x(i,j)", "G_x(1,1)", "G_x(2,2)", "G_x(3,3)"), panels=1),
     "1.7": ReportFigure("gravimeter_decouple_svd", "schematic", 'Decoupled plant G_SVD using the Singular Value Decomposition'),
+    # the report's legend names the G_SVD elements "G_x(i,j)" (a slip): only
+    # the indices are required
     "1.8": ReportFigure("gravimeter_svd_plant", "plot", 'Diagonal and off-diagonal elements of G_svd',
-                  x=None, y=None),
+                  x=(0.1, 1000.0), y=(1e-8, 1.0), yunit="m/s$^2$/N",
+                  legend=("(i,j)", "(1,1)", "(2,2)", "(3,3)"), panels=1),
     "1.9": ReportFigure("gravimeter_gershgorin_radii", "plot", 'Gershgorin Radii of the Coupled and Decoupled plants',
-                  x=None, y=None),
+                  x=(0.1, 1000.0), y=(1e-4, 1e2), legend=("Coupled", "SVD", "Jacobian"),
+                  panels=1),
+    # two panels (SVD, Jacobian); the report's axes pad the data's 0.1-1000 Hz
+    # to 1e-2-1e4 Hz; its legends, RGA(i,j) i != j and RGA(i,i) per panel,
+    # are the book's "off-diagonal" and Lambda_ii
     "1.10": ReportFigure("gravimeter_rga", "plot", 'Obtained norm of RGA elements for the SVD decoupled plant and the Jacobian decoupled plant',
-                  x=None, y=None),
+                  x=(0.1, 1000.0), y=(1e-5, 10.0), panels=2),
+    # no legend (blue: SVD, orange: Jacobian); the bottom limit is MATLAB's
+    # automatic one, read as 1.2 decades below the 1e-10 tick
     "1.11": ReportFigure("gravimeter_rga_num", "plot", 'RGA-Number for the Gravimeter',
-                  x=None, y=None),
+                  x=(0.1, 1000.0), y=(6e-12, 1e5), panels=1),
     "1.12": ReportFigure("gravimeter_decoupled_plant_svd", "plot", 'Decoupled Plant using SVD',
-                  x=None, y=None),
+                  x=(0.1, 1000.0), y=(1e-8, 1.0), phase=(-180.0, 180.0), yunit="m/s$^2$/N",
+                  legend=("G_{SVD}(i,j)", "G_{SVD}(1,1)", "G_{SVD}(2,2)", "G_{SVD}(3,3)"),
+                  panels=1),
     "1.13": ReportFigure("gravimeter_decoupled_plant_jacobian", "plot", 'Gravimeter plant from forces (torques) of the legs to the (angular) accelerations, with the coupling terms',
-                  x=None, y=None),
+                  x=(0.1, 1000.0), y=(1e-8, 1.0), phase=(-180.0, 180.0), yunit="m/s$^2$/N",
+                  legend=("G_x(i,j)", "G_x(1,1)", "G_x(2,2)", "G_x(3,3)"), panels=1),
     "1.14": ReportFigure("centralized_control_gravimeter", "schematic", 'Control Diagram for the Centralized control'),
     "1.15": ReportFigure("svd_control_gravimeter", "schematic", 'Control Diagram for the SVD control'),
+    # legend L_SVD(i,i), L_J(i,i): one entry per architecture
     "1.16": ReportFigure("gravimeter_comp_loop_gain_diagonal", "plot", 'Comparison of the diagonal elements of the loop gains for the SVD control architecture and the Jacobian one',
-                  x=None, y=None),
+                  x=(0.1, 1000.0), y=(5e-2, 2e3), phase=(-180.0, 180.0),
+                  legend=("SVD", "Jacobian"), panels=1),
     "1.17": ReportFigure("gravimeter_platform_simscape_cl_transmissibility", "plot", 'Obtained Transmissibility',
-                  x=None, y=None),
+                  x=(1e-2, 50.0), y=(1e-2, 10.0), legend=("Open-Loop", "Centralized", "SVD"),
+                  panels=3),
+    # one panel, nine curves (elements (1,2), (1,3), (2,3) of three systems),
+    # no legend
     "1.18": ReportFigure("gravimeter_cl_transmissibility_coupling", "plot", 'Obtain coupling terms of the transmissibility matrix',
-                  x=None, y=None),
+                  x=(1e-2, 100.0), y=(1e-6, 1e3), panels=1),
+    # the report's legend entry "Open-Loop" is the initial centralized loop
     "1.19": ReportFigure("gravimeter_transmissibility_offset_act", "plot", 'Transmissibility for the initial CL system and when the position of actuators are changed',
-                  x=None, y=None),
+                  x=(1e-2, 50.0), y=(1e-2, 10.0), legend=("Centralized", "SVD"), panels=3),
     "1.20": ReportFigure("gravimeter_model_M", "schematic", 'Choice of {O} such that the Mass Matrix is Diagonal'),
     "1.21": ReportFigure("jac_decoupling_M", "plot", 'Diagonal and off-diagonal elements of the decoupled plant',
-                  x=None, y=None),
+                  x=(0.1, 100.0), y=(1e-8, 1.0), yunit="m/s$^2$/N",
+                  legend=("G_x(i,j)", "G_x(1,1)", "G_x(2,2)", "G_x(3,3)"), panels=1),
     "1.22": ReportFigure("gravimeter_model_K", "schematic", 'Choice of {O} such that the Stiffness Matrix is Diagonal'),
     "1.23": ReportFigure("jac_decoupling_K", "plot", 'Diagonal and off-diagonal elements of the decoupled plant',
-                  x=None, y=None),
+                  x=(0.1, 100.0), y=(1e-8, 1.0), yunit="m/s$^2$/N",
+                  legend=("G_x(i,j)", "G_x(1,1)", "G_x(2,2)", "G_x(3,3)"), panels=1),
     "1.24": ReportFigure("gravimeter_model_KM", "schematic", 'Ideal location of the actuators such that both the mass and stiffness matrices are diagonal'),
     "1.25": ReportFigure("jac_decoupling_KM", "plot", 'Diagonal and off-diagonal elements of the decoupled plant',
-                  x=None, y=None),
+                  x=(0.1, 100.0), y=(1e-8, 1.0), yunit="m/s$^2$/N",
+                  legend=("G_x(i,j)", "G_x(1,1)", "G_x(2,2)", "G_x(3,3)"), panels=1),
     "1.26": ReportFigure("gravimeter_svd_low_damping", "plot", 'Diagonal and off-diagonal term when decoupling with SVD on the gravimeter with small damping',
-                  x=None, y=None),
+                  x=(1e-2, 100.0), y=(1e-8, 1.0), yunit="m/s$^2$/N",
+                  legend=("G_{svd}(i,j)", "G_{svd}(1,1)", "G_{svd}(2,2)", "G_{svd}(3,3)"),
+                  panels=1),
     "1.27": ReportFigure("gravimeter_svd_high_damping", "plot", 'Diagonal and off-diagonal term when decoupling with SVD on the gravimeter with high damping',
-                  x=None, y=None),
+                  x=(1e-2, 100.0), y=(1e-8, 1.0), yunit="m/s$^2$/N",
+                  legend=("G_{svd}(i,j)", "G_{svd}(1,1)", "G_{svd}(2,2)", "G_{svd}(3,3)"),
+                  panels=1),
     # ---- chapter 2 --------------------------------------------------
     "2.1": ReportFigure("gravimeter_model_analytical", "schematic", 'Model of the gravimeter'),
     # ---- chapter 3 --------------------------------------------------

@@ -279,3 +279,110 @@ def test_manipulator_plots_contract(d):
     plt.close(fig2)
     with pytest.raises(ValueError, match="frames"):
         fn(b, s, frames={"{K}": np.zeros(d + 1)})
+
+
+def _text_boxes(fig):
+    """Display-space bounding boxes of the visible, non-empty texts of the
+    first axes (tick labels and axis labels excluded)."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    ax = fig.axes[0]
+    out = []
+    for t in ax.texts:
+        if not (t.get_visible() and t.get_text().strip()):
+            continue
+        bb = t.get_window_extent(r)
+        if hasattr(t, "get_position_3d"):
+            # a 3-D text is placed at its projection only while drawn: move
+            # its box from the unprojected to the projected anchor
+            x, y, _ = proj3d.proj_transform(*t.get_position_3d(), ax.get_proj())
+            shift = ax.transData.transform((x, y)) - \
+                ax.transData.transform(t.get_position())
+            bb = bb.translated(*shift)
+        out.append((t.get_text(), bb))
+    return out
+
+
+def _overlaps(boxes):
+    return [(a, b) for i, (a, ba) in enumerate(boxes) for b, bb in boxes[i + 1:]
+            if ba.overlaps(bb)]
+
+
+def test_manipulator_3d_labels_coincident_joints_once_and_legibly():
+    # the report's section 4.4: joints 2, 7, 9 (and 3, 12; 4, 5; 6, 11)
+    # coincide; {M} and {K} are drawn too
+    o = kin.stiffness_center(B44, S44, K44)
+    fig = schematics.manipulator_3d(B44, S44, frames={"{M}": np.zeros(3), "{K}": o},
+                                    length=0.6)
+    texts = [t for t, _ in _text_boxes(fig)]
+    assert sorted(texts) == sorted(["1", "2, 7, 9", "3, 12", "4, 5", "6, 11", "8",
+                                    "10", "{M}", "{K}"])
+    assert _overlaps(_text_boxes(fig)) == []
+    plt.close(fig)
+
+
+def test_manipulator_3d_close_frames_get_separate_labels():
+    # the Stewart platform's three frames lie within 11 mm on the axis
+    sm = plants.stewart_model()
+    oa = kin.stiffness_center(sm.actuator_points, sm.actuator_dirs, np.ones(6))
+    os_ = kin.stiffness_center(sm.spring_points, sm.spring_dirs, sm.stiffness)
+    assert np.linalg.norm(oa - os_) < 0.2 * np.ptp(sm.actuator_points)
+    fig = schematics.manipulator_3d(
+        sm.actuator_points, a=plants.STEWART_PARAMETERS["a"], view=(8, -60),
+        frames={"{M}": np.zeros(3), "{Ks}": os_, "{Ka}": oa}, length=0.008)
+    boxes = [(t, b) for t, b in _text_boxes(fig) if t.startswith("{")]
+    assert len(boxes) == 3 and _overlaps(boxes) == []
+    plt.close(fig)
+    fig = schematics.manipulator_3d(sm.actuator_points, a=plants.STEWART_PARAMETERS["a"],
+                                    names=True)
+    texts = {t for t, _ in _text_boxes(fig)}
+    assert {f"$b_{{{i}}}$" for i in range(1, 7)} <= texts
+    assert {f"$a_{{{i}}}$" for i in range(1, 7)} <= texts
+    plt.close(fig)
+
+
+def test_manipulator_2d_body_and_struts():
+    from matplotlib.patches import Polygon
+
+    b, s, k = np.array(EX34["b"], float), np.array(EX34["s"], float), [5, 1, 1]
+    body = np.vstack([b, [0.0, 0.0]])
+    fig = schematics.manipulator_2d(b, s, frames={"{M}": [0, 0]}, body=body,
+                                    struts=0.5, names=True)
+    ax = fig.axes[0]
+    hull = [p for p in ax.patches if isinstance(p, Polygon) and p.get_zorder() == 0]
+    assert len(hull) == 1
+    # the hull of three joints and {M}: all four points are its corners
+    corners = hull[0].get_xy()[:-1]
+    assert sorted(map(tuple, np.round(corners, 9))) == sorted(map(tuple, body))
+    texts = {t.get_text() for t in ax.texts}
+    assert {"$k_{1}$", r"$\tau_{3}$", r"$\hat{s}_{2}$", "$b_{3}$"} <= texts
+    # the grounded ends lie inside the drawing
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    g = b - 0.5 * s
+    assert np.all((g[:, 0] > x0) & (g[:, 0] < x1) & (g[:, 1] > y0) & (g[:, 1] < y1))
+    plt.close(fig)
+    fig = schematics.manipulator_2d(b, s, k=k, struts=0.5)
+    assert {"k=5", "k=1"} <= {t.get_text() for t in fig.axes[0].texts}
+    plt.close(fig)
+
+
+@pytest.mark.parametrize("kw, exc, word", [
+    (dict(struts=-0.5), ValueError, "struts"),
+    (dict(struts="long"), TypeError, "struts"),
+    (dict(names="yes"), TypeError, "names"),
+    (dict(body=[[0.0, 0.0, 1.0]]), ValueError, "body"),
+])
+def test_manipulator_2d_bad_new_options(kw, exc, word):
+    with pytest.raises(exc, match=word):
+        schematics.manipulator_2d([[0.0, 0.0], [1.0, 0.0]], [[1.0, 0.0], [0.0, 1.0]], **kw)
+    plt.close("all")
+
+
+def test_manipulator_2d_struts_need_directions():
+    with pytest.raises(ValueError, match="struts needs the strut directions s"):
+        schematics.manipulator_2d([[0.0, 0.0]], a=[[1.0, 1.0]], struts=0.5)
+    with pytest.raises(TypeError, match="names"):
+        schematics.manipulator_3d([[0.0, 0.0, 0.0]], names=1)

@@ -977,8 +977,61 @@ def _extent(*arrays):
     return pts, span if span > 0 else 1.0
 
 
+def _hull(points):
+    """Convex hull of planar points, counter-clockwise (monotone chain)."""
+    pts = sorted(set(map(tuple, np.round(np.asarray(points, float), 12))))
+    if len(pts) < 3:
+        return np.array(pts)
+
+    def half(seq):
+        out = []
+        for q in seq:
+            while len(out) >= 2:
+                (x1, y1), (x2, y2) = np.subtract(out[-1], out[-2]), np.subtract(q, out[-2])
+                if x1 * y2 - y1 * x2 > 0:
+                    break
+                out.pop()
+            out.append(q)
+        return out[:-1]
+
+    return np.array(half(pts) + half(pts[::-1]))
+
+
+def _spring_actuator(ax, p_ground, p_body, *, color="k", k_label=None,
+                     tau_label=None, fontsize=9):
+    """A spring and a force actuator in parallel between two end plates
+    (the report's strut of Figs 3.1-3.3), sized by its own length."""
+    pg, pb = np.asarray(p_ground, float), np.asarray(p_body, float)
+    d = pb - pg
+    L = np.linalg.norm(d)
+    t, nrm = d / L, np.array([-d[1], d[0]]) / L
+    if nrm[1] < -1e-9 or (abs(nrm[1]) <= 1e-9 and nrm[0] > 0):
+        nrm = -nrm                  # the spring (and its label) above / left
+    gap = 0.17 * L
+    e0, e1 = pg + 0.1 * L * t, pb - 0.1 * L * t
+    for e, p in ((e0, pg), (e1, pb)):
+        ax.plot(*np.array([e + 1.3 * gap * nrm, e - 1.3 * gap * nrm]).T,
+                color=color, lw=1.3)
+        ax.plot(*np.array([p, e]).T, color=color, lw=1.1)
+    spring = _zigzag(e0 + gap * nrm, e1 + gap * nrm, n=4, width=0.055 * L,
+                     lead=0.15)
+    ax.plot(*spring.T, color=color, lw=0.9)
+    _actuator(ax, e0 - gap * nrm, e1 - gap * nrm, width=0.05 * L,
+              color=color, lw=0.9)
+    mid = (e0 + e1) / 2
+    for text, side in ((k_label, 1.0), (tau_label, -1.0)):
+        if text:
+            out = side * nrm
+            q = mid + side * 1.7 * gap * nrm
+            ha = "center" if abs(out[0]) < 0.5 else ("left" if out[0] > 0 else "right")
+            va = "center" if abs(out[1]) < 0.5 else ("bottom" if out[1] > 0 else "top")
+            ax.text(*q, text, color=color, fontsize=fontsize, ha=ha, va=va,
+                    zorder=5)
+
+
 def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
-                   lines=False, labels=True, ax=None, title=None):
+                   lines=False, labels=True, ax=None, title=None,
+                   body=None, struts=None, names=False):
     """Planar manipulator: joints, struts, lines of action and frames.
 
     Parameters
@@ -1004,6 +1057,19 @@ def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
         Number the struts (1-based).
     ax : matplotlib.axes.Axes, optional
     title : str, optional
+    body : array_like, shape (m, 2), optional
+        Points of the moving body [m], e.g. its joints and its centre of
+        mass; their convex hull is drawn, filled, behind the struts.
+    struts : float, optional
+        Draw each strut as a spring and a force actuator in parallel, of
+        this length [m], from a grounded end ``b_i - struts * s_i`` to the
+        joint ``b_i`` (needs ``s``), as the report draws its planar
+        manipulators (Figs 3.1-3.3).
+    names : bool
+        Label in the report's notation: joints ``b_i``, directions
+        ``s_i`` (hatted) and, with ``struts``, the springs ``k_i`` and the
+        actuators ``tau_i``, in place of the strut numbers (``k`` values,
+        if given, are still written).
 
     Returns
     -------
@@ -1013,11 +1079,12 @@ def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
     ------
     ValueError
         On arrays of the wrong shape or non-finite values, a zero-length
-        direction in ``s``, or a ``length`` that is not positive.
+        direction in ``s``, a ``length`` or ``struts`` that is not
+        positive, or ``struts`` without ``s``.
     TypeError
         If an array is not real and numeric, ``frames`` is not a dict,
-        ``length`` is not a real number, ``lines`` or ``labels`` is not a
-        bool, or ``ax`` is not an Axes.
+        ``length`` or ``struts`` is not a real number, ``lines``,
+        ``labels`` or ``names`` is not a bool, or ``ax`` is not an Axes.
     """
     b, s, a = _struts_arg(b, s, a, (2,))
     fr = _frames_arg(frames, 2)
@@ -1026,27 +1093,59 @@ def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
         k = as_array(k, "k", shape=(n,))
     lines = as_bool(lines, "lines")
     labels = as_bool(labels, "labels")
-    pts, span = _extent(b, a, *[o for _, o, _ in fr])
+    names = as_bool(names, "names")
+    if body is not None:
+        body = as_array(body, "body", ndim=2, shape=(None, 2))
+    ground = None
+    if struts is not None:
+        if s is None:
+            raise ValueError("struts needs the strut directions s")
+        ground = b - as_positive(struts, "struts") * s
+    pts, span = _extent(b, a, body, ground, *[o for _, o, _ in fr])
     L = 0.2 * span if length is None else as_positive(length, "length")
     fig, ax = _fig_ax(ax, figsize=(5.5, 4.5))
+    if body is not None and len(body) >= 3:
+        from matplotlib.patches import Polygon
+
+        ax.add_patch(Polygon(_hull(body), closed=True, fc="0.9", ec="0.25",
+                             lw=1.2, zorder=0))
     for i in range(n):
         c = f"C{i % 10}"
+        if ground is not None:
+            ki = f"{k[i]:g}" if k is not None else None
+            _spring_actuator(
+                ax, ground[i], b[i], color="0.2", fontsize=9 if names else 8,
+                k_label=(f"$k_{{{i + 1}}}$" + (f" = {ki}" if ki else "")) if names
+                else (f"k={ki}" if ki else None),
+                tau_label=fr"$\tau_{{{i + 1}}}$" if names else None)
+            _ground(ax, ground[i], s[i], length=0.5 * np.linalg.norm(b[i] - ground[i]))
         if a is not None:
             ax.plot(*np.c_[a[i], b[i]], color=c, lw=2.5, alpha=0.6)
             ax.plot(*a[i], "s", color=c, ms=5)
         if s is not None:
             ax.annotate("", xy=b[i] + L * s[i], xytext=b[i],
                         arrowprops=dict(arrowstyle="-|>", color=c, lw=1.5))
+            if names:
+                ax.annotate(f"$\\hat{{s}}_{{{i + 1}}}$", b[i] + L * s[i],
+                            xytext=(4, 4), textcoords="offset points",
+                            fontsize=10, color=c)
             if lines:
                 t = np.array([-3.0, 3.0]) * span
                 ax.plot(b[i, 0] + t * s[i, 0], b[i, 1] + t * s[i, 1], ls=":",
                         color=c, lw=0.9)
         ax.plot(*b[i], "o", color=c, ms=6, label=f"$b_{{{i + 1}}}$" if labels else None)
-        if labels or k is not None:
-            txt = (f"{i + 1}" if labels else "") + \
-                  (f" (k={k[i]:g})" if k is not None else "")
-            ax.annotate(txt, b[i], xytext=(5, -11), textcoords="offset points",
-                        fontsize=8, color=c)
+        if labels or names or k is not None:
+            txt = (f"$b_{{{i + 1}}}$" if names else f"{i + 1}" if labels else "") + \
+                  (f" (k={k[i]:g})" if k is not None and ground is None else "")
+            if ground is None:
+                off, ha, va = (5, -11), "left", "baseline"
+            else:               # beside the joint, away from its strut
+                u = np.array([s[i, 0] + s[i, 1], s[i, 1] - s[i, 0]]) / np.sqrt(2)
+                off = tuple(8 * u)
+                ha = "left" if u[0] > 1e-9 else "right"
+                va = "bottom" if u[1] > 1e-9 else "top"
+            ax.annotate(txt, b[i], xytext=off, textcoords="offset points",
+                        fontsize=10 if names else 8, color=c, ha=ha, va=va)
     for j, (label, o, R) in enumerate(fr):
         c = "k" if j == 0 else ("C3" if j == 1 else f"C{(j + 4) % 10}")
         for axis in range(2):
@@ -1066,9 +1165,57 @@ def manipulator_2d(b, s=None, *, a=None, frames=None, k=None, length=None,
     return fig
 
 
+def _screen_axes(view):
+    """Unit vectors of the screen's right and up in data space for a 3-D
+    view (elevation, azimuth) [deg] on a cube-aspect box."""
+    e, a = np.radians(view[0]), np.radians(view[1])
+    right = np.array([-np.sin(a), np.cos(a), 0.0])
+    up = np.array([-np.sin(e) * np.cos(a), -np.sin(e) * np.sin(a), np.cos(e)])
+    return right, up
+
+
+def _groups(points, tol):
+    """Indices of points grouped where they coincide (within ``tol``)."""
+    groups = []
+    for i, p in enumerate(points):
+        for g in groups:
+            if np.linalg.norm(points[g[0]] - p) <= tol:
+                g.append(i)
+                break
+        else:
+            groups.append([i])
+    return groups
+
+
+def _spread(y, gap):
+    """Move the values ``y`` apart to at least ``gap``, keeping their order
+    and, for each cluster, its mean."""
+    order = np.argsort(y, kind="stable")
+    out = np.asarray(y, float).copy()
+    clusters = [[order[0]]] if len(order) else []
+    for j in order[1:]:
+        clusters[-1].append(j) if out[j] - out[clusters[-1][-1]] < gap \
+            else clusters.append([j])
+    changed = True
+    while changed:
+        changed = False
+        for c in clusters:
+            m = np.mean([y[j] for j in c])
+            base = m - gap * (len(c) - 1) / 2
+            for r, j in enumerate(c):
+                out[j] = base + r * gap
+        for c0, c1 in zip(clusters[:-1], clusters[1:]):
+            if out[c1[0]] - out[c0[-1]] < gap - 1e-12:
+                c0.extend(c1)
+                clusters.remove(c1)
+                changed = True
+                break
+    return out
+
+
 def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
                    length=None, labels=True, ax=None, title=None,
-                   view=(22, -60)):
+                   view=(22, -60), names=False):
     """Spatial manipulator: joints, struts (segments or arrows) and frames.
 
     Parameters
@@ -1093,10 +1240,20 @@ def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
     title : str, optional
     view : (float, float)
         Elevation and azimuth [deg].
+    names : bool
+        Label the joints in the report's notation, ``b_i`` (and ``a_i``
+        with ``a``), in place of the strut numbers.
 
     Returns
     -------
     matplotlib.figure.Figure
+
+    Notes
+    -----
+    Joints that coincide get one label (``"2, 7, 9"``); joint labels sit
+    beside their joint, away from the centre of the drawing on the screen,
+    and frame labels to the left of their origin, moved apart where
+    origins are close, with a leader line to the origin.
 
     Raises
     ------
@@ -1106,8 +1263,8 @@ def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
         that is not finite, or an ``ax`` that is not a 3-D axes.
     TypeError
         If an array is not real and numeric, ``frames`` or ``points`` is
-        not a dict, ``length`` is not a real number, ``labels`` is not a
-        bool, or ``view`` is not a pair of real numbers.
+        not a dict, ``length`` is not a real number, ``labels`` or
+        ``names`` is not a bool, or ``view`` is not a pair of real numbers.
     """
     import matplotlib.pyplot as plt
 
@@ -1117,6 +1274,7 @@ def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
                  for lab, p in _as_dict(points or {}, "points").items()}
     n = b.shape[0]
     labels = as_bool(labels, "labels")
+    names = as_bool(names, "names")
     view = _as_view(view)
     if ax is None:
         fig = plt.figure(figsize=(6, 5))
@@ -1136,17 +1294,40 @@ def manipulator_3d(b, s=None, *, a=None, frames=None, points=None,
             ax.quiver(*b[i], *(L * s[i]), color=c, lw=1.4,
                       arrow_length_ratio=0.25)
         ax.scatter(*b[i], color=c, s=20, depthshade=False)
-        if labels:
-            ax.text(*(b[i] + 0.03 * span), f"{i + 1}", color=c, fontsize=7)
+    right, up = _screen_axes(view)
+    centre = 0.5 * (pts.min(0) + pts.max(0))
+    joint_sets = [(b, "b")] + ([(a, "a")] if a is not None and names else [])
+    for P, letter in joint_sets if (labels or names) else []:
+        for g in _groups(P, 1e-9 * span):
+            v = P[g[0]] - centre
+            u = (v @ right) * right + (v @ up) * up
+            u = u / np.linalg.norm(u) if np.linalg.norm(u) > 1e-9 * span else up
+            if names:
+                txt = f"${letter}_{{{','.join(str(i + 1) for i in g)}}}$"
+            else:
+                txt = ", ".join(str(i + 1) for i in g)
+            h = u @ right
+            ax.text(*(P[g[0]] + 0.045 * span * u), txt,
+                    color=f"C{g[0] % 10}" if len(g) == 1 else "0.15",
+                    fontsize=9 if names else 7, va="center",
+                    ha="center" if abs(h) < 0.3 else ("left" if h > 0 else "right"))
     for j, (lab, p) in enumerate(pts_extra.items()):
         ax.scatter(*p.T, marker="^", s=30, color=f"C{(j + 6) % 10}", label=lab,
                    depthshade=False)
-    for label, o, R in fr:
+    # frame labels: in a column left of the drawing on the screen, spread
+    # vertically, each with a leader line to its origin
+    heights = _spread([o @ up for _, o, _ in fr], 0.09 * span)
+    column = float(np.min(pts @ right)) - 0.1 * span
+    for (label, o, R), hgt in zip(fr, heights):
         for axis, c in enumerate(("tab:red", "tab:green", "tab:blue")):
             ax.quiver(*o, *(0.8 * L * R[:, axis]), color=c, lw=1.6,
                       arrow_length_ratio=0.2)
         ax.scatter(*o, color="k", s=10)
-        ax.text(*(o - 0.06 * span), label, fontsize=9)
+        at = o + (min(column, o @ right - 0.1 * span) - o @ right) * right \
+            + (hgt - o @ up) * up
+        ax.plot(*np.c_[o, at + 0.01 * span * right], color="0.55", lw=0.6,
+                ls=(0, (2, 2)))
+        ax.text(*at, label, fontsize=9, ha="right", va="center")
     mid = 0.5 * (pts.min(0) + pts.max(0))
     half = 0.5 * span + 0.5 * L
     ax.set_xlim(mid[0] - half, mid[0] + half)

@@ -326,7 +326,7 @@ def comparison_markdown(computed, reported, *, sig=3, **kw) -> str:
             f"\n*The recomputed matrix {res['text']}.*\n")
 
 
-def comparison_table(computed, reported, *, sig=3, **kw):
+def comparison_table(computed, reported, *, sig=3, report_digits=4, **kw):
     """ONE Markdown table, the report's columns then ours, and the agreement.
 
     Unlike :func:`comparison_markdown` the result holds a single table, so it
@@ -338,6 +338,9 @@ def comparison_table(computed, reported, *, sig=3, **kw):
     computed, reported : array_like, shape (p, m)
     sig : int
         Significant digits of our values.
+    report_digits : int
+        Significant digits shown of the report's values (default 4;
+        MATLAB's ``format short`` prints 5).
     **kw
         Passed to :func:`compare` (``decimals`` or ``sig_report``,
         ``up_to_column_signs``).
@@ -353,8 +356,9 @@ def comparison_table(computed, reported, *, sig=3, **kw):
     ------
     TypeError, ValueError
         As :func:`compare` (bad matrices, shapes that differ, bad or
-        missing precision) and :func:`fmt_number` (``sig`` not an integer
-        >= 1); ``TypeError`` also for an unknown keyword in ``kw``.
+        missing precision) and :func:`fmt_number` (``sig`` or
+        ``report_digits`` not an integer >= 1); ``TypeError`` also for an
+        unknown keyword in ``kw``.
     """
     if "sig_report" in kw:
         kw["sig"] = kw.pop("sig_report")
@@ -364,6 +368,6 @@ def comparison_table(computed, reported, *, sig=3, **kw):
     m = R.shape[1]
     header = [f"report {j + 1}" for j in range(m)] + [" "] + \
         [f"book {j + 1}" for j in range(m)]
-    rows = [[fmt_number(v, 4) for v in R[i]] + [""] +
+    rows = [[fmt_number(v, report_digits) for v in R[i]] + [""] +
             [fmt_number(v, sig) for v in C[i]] for i in range(R.shape[0])]
     return markdown_table(rows, header, align=["r"] * (2 * m + 1)), res

@@ -139,3 +139,51 @@ TABLE_5_5_V = _frozen([
     [-0.2, -0.5, 0.4, -0.4, -0.5, 0.3],
     [0.6, -0.06, -0.4, -0.4, 0.1, 0.6],
     [0.6, 0.06, 0.4, -0.4, -0.006, -0.6]])
+
+
+# ---- chapters 3 and 4: the planar and spatial examples -----------------
+__all__ += ["SECTION_3_4", "SECTION_3_5", "SECTION_4_4"]
+
+
+def _section(**items):
+    from types import MappingProxyType
+
+    return MappingProxyType({key: _frozen(val) for key, val in items.items()})
+
+
+#: Section 3.4 (three planar struts): the printed inputs ``k`` [N/m], ``s``,
+#: ``b`` [m] (rows are struts) and results: ``S`` = k_i s_i s_i^T [N/m],
+#: ``O_K`` [m], ``J_K`` and ``K`` = J_K^T diag(k) J_K (exact integers and
+#: halves as printed)
+SECTION_3_4 = _section(
+    k=[5, 1, 2], s=[[1, 0], [0, 1], [0, 1]], b=[[-1, 0.5], [-2, -1], [0, -1]],
+    S=[[5, 0], [0, 2]], O_K=[-1, 0.5], J_K=[[1, 0, 0], [0, 1, -1], [0, 1, 1]],
+    K=[[5, 0, 0], [0, 2, 0], [0, 0, 2]])
+
+#: Section 3.5 (four planar struts, h = 0.2, L = 2 m): inputs and printed
+#: results (5 significant digits). ``b`` is the PDF's (fourth joint at
+#: (L/2, -h), as Fig 3.3 draws it); ``b_source`` the report's source, which
+#: puts it at (L/2, h).
+SECTION_3_5 = _section(
+    k=[1, 2, 1, 1], s=[[1, 0], [0, 1], [-1, 0], [0, 1]],
+    b=[[-1, 0.2], [-1, -0.2], [1, 0.2], [1, -0.2]],
+    b_source=[[-1, 0.2], [-1, -0.2], [1, 0.2], [1, 0.2]],
+    S=[[2, 0], [0, 3]], O_K=[-0.33333, 0.2],
+    J_K=[[1, 0, 0], [0, 1, -0.66667], [-1, 0, 0], [0, 1, 1.3333]],
+    K=[[2, 0, 0], [0, 3, -2.2204e-16], [0, -2.2204e-16, 2.6667]])
+
+#: Section 4.4 (twelve struts along the axes): inputs (``b`` after the
+#: printed shift ``-[0; 2; -1]``) and printed results: ``S``, ``O_K`` [m],
+#: ``coupling_check`` (the printed ``si*cross(bi-Ok, si)'``), ``K_r`` (the
+#: rotation block ``ki.*cross(bi-Ok, si)*cross(bi-Ok, si)'``) and ``K``
+SECTION_4_4 = _section(
+    k=[2, 2, 1, 1, 3, 3, 1, 1, 1, 1, 2, 2],
+    s=[[-1, 0, 0]] * 4 + [[0, 0, 1]] * 4 + [[0, -1, 0]] * 4,
+    b=(np.array([[1, -1, 1], [1, 1, -1], [1, 1, 1], [1, -1, -1], [1, -1, -1],
+                 [-1, 1, -1], [1, 1, -1], [-1, -1, -1], [1, 1, -1], [-1, 1, 1],
+                 [-1, 1, -1], [1, 1, 1]], float) - [0, 2, -1]),
+    S=[[6, 0, 0], [0, 6, 0], [0, 0, 8]], O_K=[0, -2, 1],
+    coupling_check=np.zeros((3, 3)),
+    K_r=[[14, 4, -2], [4, 14, 2], [-2, 2, 12]],
+    K=np.block([[np.diag([6.0, 6.0, 8.0]), np.zeros((3, 3))],
+                [np.zeros((3, 3)), np.array([[14, 4, -2], [4, 14, 2], [-2, 2, 12.0]])]]))

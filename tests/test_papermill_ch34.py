@@ -149,5 +149,7 @@ def test_comparison_table_prints_the_report_at_its_digits():
     assert "| -0.33333 |" in md and agreement["ok"]
     md4, _ = report.comparison_table([[-1 / 3]], [[-0.33333]], sig=5, decimals=5)
     assert "| -0.3333 |" in md4
-    with pytest.raises((TypeError, ValueError), match="sig"):
+    with pytest.raises(ValueError, match="report_digits"):
         report.comparison_table([[1.0]], [[1.0]], decimals=2, report_digits=0)
+    with pytest.raises(TypeError, match="report_digits"):
+        report.comparison_table([[1.0]], [[1.0]], decimals=2, report_digits=2.5)

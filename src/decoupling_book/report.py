@@ -356,10 +356,11 @@ def comparison_table(computed, reported, *, sig=3, report_digits=4, **kw):
     ------
     TypeError, ValueError
         As :func:`compare` (bad matrices, shapes that differ, bad or
-        missing precision) and :func:`fmt_number` (``sig`` or
-        ``report_digits`` not an integer >= 1); ``TypeError`` also for an
-        unknown keyword in ``kw``.
+        missing precision) and :func:`fmt_number` (``sig`` not an integer
+        >= 1); also if ``report_digits`` is not an integer >= 1;
+        ``TypeError`` also for an unknown keyword in ``kw``.
     """
+    report_digits = as_int(report_digits, "report_digits", minimum=1)
     if "sig_report" in kw:
         kw["sig"] = kw.pop("sig_report")
     res = compare(computed, reported, **kw)

@@ -215,7 +215,48 @@ def _cases():
              lambda: report.compare(np.eye(2), np.eye(3), decimals=2)),
         Case("report.fmt_number", "a string",
              lambda: report.fmt_number("0.5")),
-    ] + _numerics_cases(G, wc)
+    ] + _figure_cases() + _numerics_cases(G, wc)
+
+
+def _figure_cases():
+    """Figures, drawings and the book's own helpers."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from decoupling import plots, schematics
+
+    from . import analytic_report, report
+
+    f = np.logspace(0, 2, 20)
+    H = np.ones((20, 3, 3), complex)
+    b2 = [[-0.5, -0.85], [-0.5, -0.85], [0.5, -0.85]]
+    return [
+        Case("plots.diag_offdiag", "`xlim=(0, 1)` on a log axis",
+             lambda: plots.diag_offdiag(f, H, xlim=(0, 1))),
+        Case("plots.diag_offdiag", "`offdiag_label=1`",
+             lambda: plots.diag_offdiag(f, H, offdiag_label=1)),
+        Case("plots.diag_offdiag_bode", "`phase_ylim=(180, -180)`",
+             lambda: plots.diag_offdiag_bode(f, H, phase_ylim=(180, -180))),
+        Case("plots.loop_gains", "`phase=True` together with `ax=`",
+             lambda: plots.loop_gains(f, {"L": H}, phase=True,
+                                      ax=matplotlib.pyplot.subplots()[1])),
+        Case("schematics.manipulator_2d", "`struts=0.5` without directions `s`",
+             lambda: schematics.manipulator_2d(b2, struts=0.5)),
+        Case("schematics.manipulator_2d", "`struts='long'`",
+             lambda: schematics.manipulator_2d(b2, [[1, 0], [0, 1], [0, 1]],
+                                               struts="long")),
+        Case("schematics.manipulator_2d", "`body` of shape (1, 3)",
+             lambda: schematics.manipulator_2d(b2, body=[[0.0, 0.0, 0.0]])),
+        Case("schematics.manipulator_3d", "`names=1`",
+             lambda: schematics.manipulator_3d(np.eye(3), names=1)),
+        Case("schematics.gravimeter", "two strut labels for three struts",
+             lambda: schematics.gravimeter(strut_labels=["a", "b"])),
+        Case("report.comparison_table", "`report_digits=0`",
+             lambda: report.comparison_table(np.eye(2), np.eye(2), decimals=2,
+                                             report_digits=0)),
+        Case("analytic_report.table_markdown", "`decimals=-1`",
+             lambda: analytic_report.table_markdown("2.1", decimals=-1)),
+    ]
 
 
 def _numerics_cases(G, wc):

@@ -157,8 +157,9 @@ def test_stiff_legs_against_statespace(springs):
         ref = reference(model, Ja_frame=centre)
         for key in ("gershgorin_M", "gershgorin_K", "rga_jacobian", "rga_svd"):
             assert got[key] == pytest.approx(ref[key], rel=1e-8), key
-        fn = np.sqrt(scipy.linalg.eigh(model.K, model.M, eigvals_only=True)) / (2 * np.pi)
-        np.testing.assert_allclose(got["natural_frequencies"], fn, rtol=1e-10)
+        lam = scipy.linalg.eigh(model.K, model.M, eigvals_only=True)
+        np.testing.assert_allclose(got["natural_frequencies"],
+                                   np.sqrt(lam) / (2 * np.pi), rtol=1e-10)
 
 
 # ----------------------------------------------------------------------

@@ -120,7 +120,7 @@ STEWART_AXES = ("r_base", "r_top", "spread_base", "spread_top", "height", "z_top
 
 #: Unit of each grid axis.
 STEWART_AXIS_UNITS = {"r_base": "m", "r_top": "m", "spread_base": "deg",
-              "spread_top": "deg", "height": "m", "z_top": "m"}
+                      "spread_top": "deg", "height": "m", "z_top": "m"}
 
 #: Leg Jacobian condition number (2-norm) above which a geometry is masked.
 STEWART_COND_LIMIT = 1e8
@@ -185,8 +185,8 @@ def stewart_joints(r_base, r_top, spread_base, spread_top, height, z_top):
     ((6, 3), 0.0, -0.01)
     """
     vals = {}
-    for name, v in zip(STEWART_AXES, (r_base, r_top, spread_base, spread_top, height,
-                               z_top)):
+    for name, v in zip(STEWART_AXES, (r_base, r_top, spread_base, spread_top,
+                                      height, z_top)):
         vals[name] = as_array(v, name)
     for name in ("r_base", "r_top"):
         if np.any(vals[name] < 0):
@@ -329,9 +329,9 @@ def cubic_geometry(side, t_base, t_top, center_z=0.0) -> dict:
 
     rb, ab = polar(tb)
     rt, at = polar(tt)
-    return {"r_base": rb, "r_top": rt, "spread_base": 2.0 * ab,
-            "spread_top": 2.0 * (60.0 - at), "height": (tt - tb) * rise,
-            "z_top": z_low + tt * rise}
+    return {"r_base": float(rb), "r_top": float(rt), "spread_base": 2.0 * ab,
+            "spread_top": 2.0 * (60.0 - at), "height": float((tt - tb) * rise),
+            "z_top": float(z_low + tt * rise)}
 
 
 # ----------------------------------------------------------------------
@@ -715,7 +715,8 @@ class StewartMap:
 
         unknown = sorted(set(point) - set(STEWART_AXES))
         if unknown:
-            raise TypeError(f"unknown axis name(s) {unknown}; axes: {list(STEWART_AXES)}")
+            raise TypeError(f"unknown axis name(s) {unknown}; axes: "
+                            f"{list(STEWART_AXES)}")
         idx = []
         for k in STEWART_AXES:
             ax = self.axes[k]
@@ -794,7 +795,8 @@ class StewartMap:
             raise TypeError(f"name must be one of {list(fields)}, got {name!r}")
         for ax in (x, y):
             if ax not in STEWART_AXES:
-                raise TypeError(f"unknown axis {ax!r}; axes: {list(STEWART_AXES)}")
+                raise TypeError(f"unknown axis {ax!r}; axes: "
+                                f"{list(STEWART_AXES)}")
         if x == y:
             raise ValueError(f"x and y must be two different axes, got {x!r}")
         others = {k: v for k, v in point.items() if k not in (x, y)}
@@ -815,8 +817,9 @@ def _as_axis(v, name):
         return np.array([STEWART_NOMINAL[name]])
     arr = as_array(v, name)
     if arr.ndim != 1:
-        raise ValueError(f"{name} must be a 1-D grid axis [{STEWART_AXIS_UNITS[name]}], "
-                         f"got shape {arr.shape} (write one value as [value])")
+        raise ValueError(f"{name} must be a 1-D grid axis "
+                         f"[{STEWART_AXIS_UNITS[name]}], got shape {arr.shape} "
+                         "(write one value as [value])")
     return arr
 
 
@@ -919,8 +922,8 @@ def stewart_map(r_base=None, r_top=None, spread_base=None, spread_top=None,
     ...                       spread_top=np.linspace(0, 120, 241),
     ...                       chunks=2000)              # doctest: +SKIP
     """
-    grid = [_as_axis(v, k) for k, v in zip(STEWART_AXES, (r_base, r_top, spread_base,
-                                                  spread_top, height, z_top))]
+    given = (r_base, r_top, spread_base, spread_top, height, z_top)
+    grid = [_as_axis(v, k) for k, v in zip(STEWART_AXES, given)]
     for k, ax in zip(STEWART_AXES, grid):
         if k in ("r_base", "r_top") and np.any(ax < 0):
             raise ValueError(f"{k} must hold radii >= 0 [m], got {ax.min():g}")
@@ -997,7 +1000,7 @@ def _unpack(packed, grid, shape, consts, f, fc, f_svd, tol, parameters):
 
     no_centre = fields["coupling"][..., 2] > tol
     return StewartMap(
-        axes={k: ax for k, ax in zip(STEWART_AXES, grid)}, f=f, fc=fc, f_svd=f_svd,
+        axes=dict(zip(STEWART_AXES, grid)), f=f, fc=fc, f_svd=f_svd,
         M=consts["M"], J=fields.get("J"), K=fields.get("K"),
         center=masked(fields["center"]), coupling=masked(fields["coupling"]),
         diagonal=masked(fields["diagonal"] > 0.5),

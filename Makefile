@@ -31,6 +31,7 @@ lab: $(STAMP)
 ## bench: run the benchmarks (prints ratios against python-control)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_freqresp.py
+	$(BIN)/python benchmarks/bench_stewart_sweep.py
 
 clean:
 	rm -rf _build

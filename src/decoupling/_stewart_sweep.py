@@ -26,9 +26,9 @@ which is the report's numbering. Every such platform has the symmetry of
 an equilateral triangle (three-fold about z, three mirror planes), so its
 legs' stiffness matrix is diagonal at a point of the z axis (below).
 The report's platform is :data:`STEWART_NOMINAL`; its joint table
-(:data:`decoupling.plants.STEWART_PARAMETERS`) is itself symmetric to
-about ``1e-8`` m only, and the parametrisation reproduces it to that
-(:func:`stewart_nominal_error`).
+(:data:`decoupling.plants.STEWART_PARAMETERS`) is itself symmetric only
+to a few ``1e-8`` m, and the parametrisation reproduces it to that (4.4e-8
+m, :func:`stewart_nominal_error`).
 
 Model
 -----
@@ -55,6 +55,10 @@ evaluated in their second-order form, for ``w > 0``,
 
 in batched numpy over (geometries, frequencies): one batched inverse of
 ``M - j C / w - K / w^2`` per frequency, and 6 x 6 products.
+
+The Gershgorin radii of ``Gx`` and ``Gk`` compare entries of different
+units (forces [N] and torques [N m], in metres), as the report's do: they
+change with the unit of length. The RGA-numbers do not.
 
 Stiffness centre
 ----------------
@@ -869,8 +873,9 @@ def stewart_map(r_base=None, r_top=None, spread_base=None, spread_top=None,
     springs : bool
         Include the report's three 3-axis springs.
     matrices : bool
-        Keep ``J`` and ``K`` of every geometry (72 floats each); ``False``
-        for very large grids.
+        Keep ``J`` and ``K`` of every geometry: 92 floats per geometry in
+        all (0.74 kB), 20 without them (``False``, for grids of 1e7
+        geometries and more: the results are gathered in memory).
     tol : float
         Largest normalised off-diagonal stiffness term counted as zero, > 0.
     chunks : int, optional

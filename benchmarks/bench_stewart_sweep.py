@@ -94,12 +94,17 @@ def main(argv=None):
     # 1. per core ------------------------------------------------------
     g1 = grid(20, 20, 5) if args.quick else grid(40, 40, 4)
     sweep.stewart_map(**grid(2, 2, 1), n=n_f)                 # warm-up
-    t1, m1 = timed(lambda: sweep.stewart_map(**g1, n=n_f), 1 if args.quick else 3)
+    r1 = 1 if args.quick else 3
+    c0 = time.process_time()
+    t1, m1 = timed(lambda: sweep.stewart_map(**g1, n=n_f), r1)
+    cpu1 = (time.process_time() - c0) / r1
     assert m1.valid.all()
     rate = size(g1) / t1
     print("1. In memory (numpy, one process, one thread)")
-    print(f"   {size(g1)} geometries in {t1:.2f} s (median): "
-          f"{rate:,.0f} geometries per second per core")
+    print(f"   {size(g1)} geometries in {t1:.2f} s (median of {r1}): "
+          f"{rate:,.0f} geometries per second per core (wall); "
+          f"{size(g1) / cpu1:,.0f} per CPU second (mean), the figure that "
+          f"does not depend on the machine's load")
 
     # 2. 1e5 geometries, dask threaded --------------------------------
     g2 = grid(25, 20, 10) if args.quick else grid(50, 50, 40)
@@ -114,8 +119,8 @@ def main(argv=None):
           f"chunks of {chunks} geometries)")
     print(f"   {n2:,} geometries x {n_f} frequencies in {t2:.1f} s: "
           f"{n2 / t2:,.0f} geometries/s ({n2 / t2 / rate:.2f}x the one-core "
-          f"rate of 1.); CPU time {cpu2:.1f} s, i.e. {cpu2 / t2:.2f} cores busy "
-          f"on average")
+          f"rate of 1.); CPU time {cpu2:.1f} s ({n2 / cpu2:,.0f} geometries "
+          f"per CPU second), i.e. {cpu2 / t2:.2f} cores busy on average")
 
     # 3. LocalCluster, 1 and 2 workers --------------------------------
     g3 = grid(20, 20, 5) if args.quick else grid(25, 40, 10)
@@ -125,7 +130,7 @@ def main(argv=None):
           f"worker, {n3:,} geometries, chunks of 500; medians of {rep} runs, "
           f"1 and 2 workers interleaved")
     clusters = {w: distributed.LocalCluster(n_workers=w, threads_per_worker=1,
-                                            dashboard_address=None,
+                                            dashboard_address=":0",
                                             processes=True,
                                             silence_logs=logging.ERROR)
                 for w in (1, 2)}

@@ -322,7 +322,7 @@ def test_distributed_local_cluster_equals_numpy_path():
     distributed = pytest.importorskip("distributed")
     ref = sweep.stewart_map(**GRID)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1,
-                                  dashboard_address=None) as cluster, \
+                                  dashboard_address=":0") as cluster, \
             distributed.Client(cluster):
         m = sweep.stewart_map(**GRID, chunks=10)
     assert_same(ref, m)

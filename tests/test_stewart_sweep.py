@@ -361,6 +361,7 @@ def test_cubic_geometry_limits():
 @pytest.mark.parametrize("kw, exc, match", [
     (dict(r_base=[-0.01, 0.03]), ValueError, "r_base must hold radii >= 0"),
     (dict(r_top=[-1e-3]), ValueError, "r_top"),
+    (dict(z_top=[1e4]), ValueError, "z_top must hold lengths of at most 1000 m"),
     (dict(height=[0.0, 0.01]), ValueError, "height must hold heights > 0"),
     (dict(height=[-0.01]), ValueError, "height"),
     (dict(spread_top=[[10.0, 20.0]]), ValueError, "spread_top must be a 1-D grid axis"),
@@ -395,3 +396,33 @@ def test_stewart_joints_bad_input():
         sweep.stewart_joints(0.03, 0.03, 10.0, 10.0, 0.0, 0.0)
     with pytest.raises(ValueError, match="broadcast"):
         sweep.stewart_joints([0.03, 0.02], [0.03, 0.02, 0.01], 10.0, 10.0, 0.01, 0.0)
+
+
+# ----------------------------------------------------------------------
+# fuzzing: any axes give a clear error or finite, masked results
+# ----------------------------------------------------------------------
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+AXIS_VALUES = st.sampled_from([0.0, -0.0, 1e-300, 1e-12, 0.01, 0.03, 1.0, 1e12,
+                               1e300, -0.01, 45.0, 120.0, -30.0, 400.0,
+                               np.nan, np.inf])
+
+
+@settings(max_examples=60, derandomize=True, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(st.dictionaries(st.sampled_from(sweep.STEWART_AXES),
+                       st.lists(AXIS_VALUES, min_size=1, max_size=3),
+                       max_size=3))
+def test_fuzz_stewart_map(axes):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            m = sweep.stewart_map(**axes, n=5)
+        except (ValueError, TypeError) as exc:
+            assert any(k in str(exc) for k in axes), str(exc)
+            return
+    for name in FIELDS:
+        assert np.all(np.isfinite(np.ma.getdata(getattr(m, name)))), name
+    assert set(m.reasons) == {tuple(int(v) for v in i)
+                              for i in np.argwhere(~m.valid)}

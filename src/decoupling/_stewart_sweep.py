@@ -126,6 +126,9 @@ STEWART_AXES = ("r_base", "r_top", "spread_base", "spread_top", "height", "z_top
 STEWART_AXIS_UNITS = {"r_base": "m", "r_top": "m", "spread_base": "deg",
                       "spread_top": "deg", "height": "m", "z_top": "m"}
 
+#: Largest length accepted on a grid axis [m] (beyond it, K overflows).
+_MAX_LENGTH = 1e3
+
 #: Leg Jacobian condition number (2-norm) above which a geometry is masked.
 STEWART_COND_LIMIT = 1e8
 
@@ -450,6 +453,7 @@ def _evaluate_block(index, grid, consts):
 
     a, b = _joints(rb, rt, sb, st, h, zt)
     d = b - a
+    d = d / np.abs(d).max(axis=-1, keepdims=True)     # no underflow in norm
     s = d / np.linalg.norm(d, axis=-1)[..., None]
     J = np.concatenate([s, np.cross(b, s)], axis=-1)          # (g, 6, 6)
     JtJ = np.swapaxes(J, 1, 2) @ J
@@ -844,7 +848,7 @@ def stewart_map(r_base=None, r_top=None, spread_base=None, spread_top=None,
     ----------
     r_base, r_top : array_like, shape (n,), optional
         Radii of the bottom and top joint circles [m], >= 0 (report: 31.8
-        and 32.2 mm).
+        and 32.2 mm). Every length axis is at most 1 km in magnitude.
     spread_base, spread_top : array_like, shape (n,), optional
         Angle between the two joints of a bottom (top) pair [deg] (report:
         30.9 and 25.7). Values outside ``[0, 120]`` make legs cross
@@ -894,7 +898,7 @@ def stewart_map(r_base=None, r_top=None, spread_base=None, spread_top=None,
     ------
     ValueError
         If a grid axis is not 1-D, empty or not finite, a radius is
-        negative, a height is not positive, a frequency is not positive
+        negative, a height is not positive, a length exceeds 1 km, a frequency is not positive
         and finite, ``band`` is not ``(lo, hi)`` with ``0 < lo < hi``, ``n
         < 1`` or ``chunks < 1``, a leg stiffness or damping is negative,
         there is no stiffness at all (``springs=False`` and
@@ -935,6 +939,9 @@ def stewart_map(r_base=None, r_top=None, spread_base=None, spread_top=None,
         if k == "height" and np.any(ax <= 0):
             raise ValueError(f"height must hold heights > 0 [m] (top joints "
                              f"above the bottom ones), got {ax.min():g}")
+        if STEWART_AXIS_UNITS[k] == "m" and np.any(np.abs(ax) > _MAX_LENGTH):
+            raise ValueError(f"{k} must hold lengths of at most {_MAX_LENGTH:g} "
+                             f"m in magnitude, got {np.abs(ax).max():g}")
     fc = as_positive(fc, "fc")
     f_svd = as_positive(f_svd, "f_svd")
     if isinstance(band, (str, bytes)) or not hasattr(band, "__len__") \

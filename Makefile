@@ -36,6 +36,7 @@ lab: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_freqresp.py
 	$(BIN)/python benchmarks/bench_identify.py
+	$(BIN)/python benchmarks/bench_stewart_sweep.py
 
 ## timings: build and test times, per notebook (tools/timings.py)
 timings: $(STAMP)

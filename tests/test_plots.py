@@ -93,3 +93,57 @@ def test_plot_rejects_mismatched_frequencies(name, data):
     call, _ = CASES[name]
     with pytest.raises(ValueError):
         call(data, F[:-5])
+
+
+# --- options that make the book's figures look like the report's ---------
+def test_diag_offdiag_offdiag_label(data):
+    fig = plots.diag_offdiag(F, data["Hx"], offdiag_label="$G_x(i,j)$")
+    texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "$G_x(i,j)$" in texts
+    with pytest.raises(TypeError, match="offdiag_label"):
+        plots.diag_offdiag(F, data["Hx"], offdiag_label=3)
+
+
+def test_diag_offdiag_bode_phase_limits(data):
+    fig = plots.diag_offdiag_bode(F, data["Hs"], phase_lim=(0, 180))
+    ax_p = fig.axes[1]
+    assert ax_p.get_ylim() == (0.0, 180.0)
+    assert list(ax_p.get_yticks()) == [0, 45, 90, 135, 180]
+    fig = plots.diag_offdiag_bode(F, data["Hs"], phase_lim=(-180, 180))
+    assert list(fig.axes[1].get_yticks()) == [-180, -90, 0, 90, 180]
+    assert plots.diag_offdiag_bode(F, data["Hs"]).axes[1].get_ylim() == (-200.0, 200.0)
+    with pytest.raises(ValueError, match="phase_lim"):
+        plots.diag_offdiag_bode(F, data["Hs"], phase_lim=(10, -10))
+    with pytest.raises(TypeError, match="phase_lim"):
+        plots.diag_offdiag_bode(F, data["Hs"], phase_lim=5)
+
+
+def test_loop_gains_phase_panel_and_groups(data):
+    fig, (ax, ax_p) = plt.subplots(2, 1)
+    L = {"SVD": data["L"]["Jacobian"], "Jacobian": data["L"]["Jacobian"]}
+    plots.loop_gains(F, L, ax=ax, fc=10.0, ylim=(1e-2, 1e3), phase_ax=ax_p, group=True)
+    n = data["L"]["Jacobian"].shape[1]
+    assert len([ln for ln in ax_p.get_lines() if np.size(ln.get_xdata()) == F.size]) == 2 * n
+    assert ax.get_ylim() == (1e-2, 1e3) and ax_p.get_ylim() == (-180.0, 180.0)
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == \
+        ["SVD $L(i,i)$", "Jacobian $L(i,i)$"]
+    # one colour per loop gain
+    colours = {ln.get_color() for ln in ax.get_lines()[:n]}
+    assert len(colours) == 1
+    # the phase is the angle of the diagonal elements
+    np.testing.assert_allclose(ax_p.get_lines()[0].get_ydata(),
+                               np.degrees(np.angle(data["L"]["Jacobian"][:, 0, 0])))
+    with pytest.raises(TypeError, match="phase_ax"):
+        plots.loop_gains(F, L, phase_ax="below")
+    with pytest.raises(TypeError, match="group"):
+        plots.loop_gains(F, L, group="yes")
+
+
+def test_transmissibility_panels_in_rows(data):
+    fig = plots.transmissibility(F, data["T"], channels=[(0, 0), (1, 1), (2, 2)],
+                                 ncols=2)
+    visible = [a for a in fig.axes if a.get_visible()]
+    assert len(fig.axes) == 4 and len(visible) == 3
+    assert [a.get_ylabel() for a in fig.axes[::2]] == [plots.LABELS["transmissibility"]] * 2
+    with pytest.raises(ValueError, match="ncols"):
+        plots.transmissibility(F, data["T"], channels=[(0, 0)], ncols=0)

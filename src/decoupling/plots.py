@@ -22,7 +22,7 @@ from ._figures import check_fig as _check_fig
 from ._figures import fig_ax as _fig_ax
 from ._freqresp import freqresp
 from ._validate import (as_array, as_bool, as_frequencies, as_int, as_names,
-                        as_positive)
+                        as_positive, as_real)
 
 __all__ = [
     "LABELS",
@@ -124,6 +124,32 @@ def _as_lim(lim, name):
     if not lo < hi:
         raise ValueError(f"{name} must be (lo, hi) with 0 < lo < hi, got {lim!r}")
     return lo, hi
+
+
+def _as_phase_lim(lim):
+    """Phase limits [deg]: None (-200 to 200) or ``(lo, hi)``, ``lo < hi``."""
+    if lim is None:
+        return None
+    if isinstance(lim, (str, bytes)) or not hasattr(lim, "__len__") \
+            or len(lim) != 2:
+        raise TypeError(f"phase_lim must be a pair (lo, hi) [deg], got {lim!r}")
+    lo, hi = as_real(lim[0], "phase_lim"), as_real(lim[1], "phase_lim")
+    if not lo < hi:
+        raise ValueError(f"phase_lim must be (lo, hi) with lo < hi, got {lim!r}")
+    return lo, hi
+
+
+def _set_phase_axis(ax, lim):
+    """Phase limits and ticks: ``lim`` with ticks every 45 deg (spans up to
+    180 deg) or 90 deg; None: -200 to 200 with ticks every 90 deg."""
+    if lim is None:
+        ax.set_ylim(-200, 200)
+        ax.set_yticks([-180, -90, 0, 90, 180])
+        return
+    lo, hi = lim
+    step = 45.0 if hi - lo <= 180 else 90.0
+    ax.set_ylim(lo, hi)
+    ax.set_yticks(np.arange(np.ceil(lo / step) * step, hi + 1e-9, step))
 
 
 def _as_channels(channels):
@@ -266,7 +292,8 @@ def bode_matrix(f, G, *, phase=False, fig=None, ylabel=LABELS["acc_force"],
 
 
 def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
-                 title=None, diag_colors=None, ylim=None, legend=True):
+                 title=None, diag_colors=None, ylim=None, legend=True,
+                 offdiag_label="off-diagonal terms"):
     """Diagonal elements (coloured) against all off-diagonal ones (grey).
 
     Parameters
@@ -289,6 +316,9 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
         Magnitude limits, ``0 < lo < hi``.
     legend : bool
         Draw the legend.
+    offdiag_label : str
+        Legend entry of the off-diagonal elements (the report writes
+        ``G_x(i,j), i != j``, in TeX).
 
     Returns
     -------
@@ -299,7 +329,8 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
     TypeError
         If ``f`` or ``H`` is not numeric (``f`` complex), ``ax`` is not an
         Axes, a label is not a string, ``diag_colors`` is not a list,
-        ``ylim`` is not a pair or ``legend`` not a bool.
+        ``ylim`` is not a pair, ``legend`` not a bool or ``offdiag_label``
+        not a string.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, ``H`` is not 3-D
         or not finite, its number of frequencies differs from ``f``'s,
@@ -326,6 +357,9 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
                              f"diagonal element), got {len(diag_colors)}")
     ylim = _as_lim(ylim, "ylim")
     legend = as_bool(legend, "legend")
+    if not isinstance(offdiag_label, str):
+        raise TypeError(f"offdiag_label must be a str, got "
+                        f"{type(offdiag_label).__name__}")
     fig, ax = _fig_ax(ax)
     first = True
     largest = float(np.abs(H).max())
@@ -334,7 +368,7 @@ def diag_offdiag(f, H, *, ax=None, labels=None, ylabel=LABELS["acc_force"],
             if i != j and not _is_zero(np.abs(H[:, i, j]), largest):
                 ax.loglog(f, np.abs(H[:, i, j]), color=(0.5, 0.5, 0.5),
                           alpha=0.35, lw=0.9,
-                          label="off-diagonal terms" if first else None)
+                          label=offdiag_label if first else None)
                 first = False
     for i in range(n):
         lab = labels[i] if labels else f"$G({i + 1},{i + 1})$"
@@ -507,7 +541,8 @@ def rga_number(f, numbers, *, ax=None):
     return fig
 
 
-def loop_gains(f, gains, *, ax=None, fc=None):
+def loop_gains(f, gains, *, ax=None, fc=None, ylim=None, phase_ax=None,
+               phase_lim=(-180, 180), group=False):
     """Diagonal elements of loop gains (magnitude), with the crossover.
 
     Parameters
@@ -520,6 +555,16 @@ def loop_gains(f, gains, *, ax=None, fc=None):
         Axes to draw on (default: a new figure).
     fc : float, optional
         Crossover frequency [Hz] to mark, > 0.
+    ylim : (float, float), optional
+        Magnitude limits, ``0 < lo < hi``.
+    phase_ax : matplotlib.axes.Axes, optional
+        If given, the phase [deg] of the same diagonal elements is drawn on
+        it (e.g. a panel under ``ax``).
+    phase_lim : (float, float)
+        Limits of ``phase_ax`` [deg], ``lo < hi``.
+    group : bool
+        One colour and one legend entry per loop gain (``"<name> L(i,i)"``)
+        instead of one colour per diagonal element.
 
     Returns
     -------
@@ -529,11 +574,14 @@ def loop_gains(f, gains, *, ax=None, fc=None):
     ------
     TypeError
         If ``f`` or a loop gain is not numeric (``f`` complex), ``gains`` is
-        not a dict, ``ax`` is not an Axes or ``fc`` not a real number.
+        not a dict, ``ax`` or ``phase_ax`` is not an Axes, ``fc`` not a real
+        number, ``ylim``/``phase_lim`` not a pair of real numbers, or
+        ``group`` not a bool.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, a loop gain is
         not ``(N, n, n)``, not finite or has not one matrix per frequency,
-        or ``fc`` is not positive and finite.
+        ``fc`` is not positive and finite, ``ylim`` is not ``0 < lo < hi``
+        or ``phase_lim`` not ``lo < hi``.
     """
     f = as_frequencies(f, "f", unit="Hz")
     data = {}
@@ -542,19 +590,43 @@ def loop_gains(f, gains, *, ax=None, fc=None):
         _check_n(f, L, f"gains[{name!r}]")
         data[name] = L
     fc = None if fc is None else as_positive(fc, "fc")
+    ylim = _as_lim(ylim, "ylim")
+    plim = _as_phase_lim(phase_lim)
+    group = as_bool(group, "group")
+    if phase_ax is not None:
+        from matplotlib.axes import Axes
+
+        if not isinstance(phase_ax, Axes):
+            raise TypeError(f"phase_ax must be a matplotlib Axes, got "
+                            f"{type(phase_ax).__name__}")
     fig, ax = _fig_ax(ax)
     styles = ["-", "--", ":", "-."]
     for k, (name, L) in enumerate(data.items()):
         for i in range(L.shape[1]):
-            ax.loglog(f, np.abs(L[:, i, i]), color=f"C{i}", ls=styles[k % 4],
-                      label=f"{name} $L_{{{i + 1}{i + 1}}}$")
+            color = f"C{k}" if group else f"C{i}"
+            label = (f"{name} $L(i,i)$" if i == 0 else None) if group else \
+                f"{name} $L_{{{i + 1}{i + 1}}}$"
+            ax.loglog(f, np.abs(L[:, i, i]), color=color, ls=styles[k % 4],
+                      label=label)
+            if phase_ax is not None:
+                phase_ax.semilogx(f, np.degrees(np.angle(L[:, i, i])),
+                                  color=color, ls=styles[k % 4])
     ax.axhline(1.0, color="k", lw=0.8)
     if fc:
         ax.axvline(fc, color="k", ls="--", lw=0.8)
     ax.set_xlabel(LABELS["freq"])
     ax.set_ylabel(LABELS["loop"])
     ax.set_xlim(f[0], f[-1])
-    ax.legend(loc="best", ncol=2)
+    if ylim:
+        ax.set_ylim(*ylim)
+    ax.legend(loc="best", ncol=1 if group else 2)
+    if phase_ax is not None:
+        _set_phase_axis(phase_ax, plim)
+        phase_ax.set_xlim(f[0], f[-1])
+        phase_ax.set_xlabel(LABELS["freq"])
+        phase_ax.set_ylabel(LABELS["phase"])
+        if fc:
+            phase_ax.axvline(fc, color="k", ls="--", lw=0.8)
     return fig
 
 
@@ -583,7 +655,7 @@ def _draw_channels(axes, f, data, channels, labels):
 
 
 def transmissibility(f, responses, *, channels, labels=None, fig=None,
-                     ylim=(1e-4, 1e2)):
+                     ylim=(1e-4, 1e2), ncols=None):
     """Transmissibility (absolute payload motion / ground motion) panels.
 
     Parameters
@@ -601,6 +673,8 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
         Figure to draw in (default: a new one).
     ylim : (float, float)
         Limits of the transmissibility axis, ``0 < lo < hi``.
+    ncols : int, optional
+        Panels per row, >= 1 (default: all panels in one row).
 
     Returns
     -------
@@ -611,14 +685,14 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
     TypeError
         If ``f`` or a response is not numeric (``f`` complex),
         ``responses`` is not a dict, ``channels`` is not a list of integer
-        pairs, a label is not a string, ``fig`` is not a Figure or ``ylim``
-        not a pair.
+        pairs, a label is not a string, ``fig`` is not a Figure, ``ylim``
+        not a pair or ``ncols`` not an integer.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, a response is
         not 3-D, not finite or has not one matrix per frequency,
         ``channels`` is empty or has a pair out of range, ``labels`` does
-        not have one entry per channel, or ``ylim`` is not
-        ``0 < lo < hi``.
+        not have one entry per channel, ``ylim`` is not
+        ``0 < lo < hi`` or ``ncols < 1``.
     """
     import matplotlib.pyplot as plt
 
@@ -627,14 +701,21 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
     data = _channel_responses(f, responses, channels)
     labels = as_names(labels, len(channels), "labels")
     ylim = _as_lim(ylim, "ylim")
+    n = len(channels)
+    ncols = n if ncols is None else min(as_int(ncols, "ncols", minimum=1), n)
+    nrows = -(-n // ncols)
     fig = _check_fig(fig)
     if fig is None:
-        fig = plt.figure(figsize=(3.3 * len(channels), 3.4))
-    axes = fig.subplots(1, len(channels), sharey=True, squeeze=False)[0]
+        fig = plt.figure(figsize=(3.3 * ncols, 3.4 * nrows))
+    grid = fig.subplots(nrows, ncols, sharey=True, squeeze=False)
+    for ax in grid.ravel()[n:]:
+        ax.set_visible(False)
+    axes = grid.ravel()[:n]
     _draw_channels(axes, f, data, channels, labels)
     for ax in axes:
         ax.set_ylim(*ylim)
-    axes[0].set_ylabel(LABELS["transmissibility"])
+    for row in grid:
+        row[0].set_ylabel(LABELS["transmissibility"])
     axes[0].legend(loc="lower left")
     fig.tight_layout()
     return fig
@@ -709,7 +790,8 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
 
 
 def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
-                      fig=None, ylim=None):
+                      fig=None, ylim=None, phase_lim=None,
+                      offdiag_label="off-diagonal terms"):
     """Magnitude of diagonal vs off-diagonal elements, and the diagonal phase.
 
     Parameters
@@ -726,6 +808,12 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
         Figure to draw in (default: a new one).
     ylim : (float, float), optional
         Magnitude limits, ``0 < lo < hi``.
+    phase_lim : (float, float), optional
+        Phase limits [deg], ``lo < hi``, ticks every 45 or 90 deg
+        (default: -200 to 200, ticks every 90 deg).
+    offdiag_label : str
+        Legend entry of the off-diagonal elements (see
+        :func:`diag_offdiag`).
 
     Returns
     -------
@@ -736,13 +824,15 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
     ------
     TypeError
         If ``f`` or ``H`` is not numeric (``f`` complex), a label is not a
-        string, ``fig`` is not a Figure or ``ylim`` not a pair.
+        string, ``fig`` is not a Figure, ``ylim`` or ``phase_lim`` is not a
+        pair of real numbers, or ``offdiag_label`` is not a string.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, ``H`` is not 3-D
         or not finite, its number of frequencies differs from ``f``'s,
         ``labels`` does not have one entry per diagonal element, ``ylim``
-        is not ``0 < lo < hi``, or ``2 pi f`` hits a pole of the system
-        (see :func:`decoupling.freqresp`).
+        is not ``0 < lo < hi``, ``phase_lim`` is not finite with
+        ``lo < hi``, or ``2 pi f`` hits a pole of the system (see
+        :func:`decoupling.freqresp`).
     """
     import matplotlib.pyplot as plt
 
@@ -753,18 +843,19 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
     _check_n(f, H)
     labels = as_names(labels, min(H.shape[1], H.shape[2]), "labels")
     ylim = _as_lim(ylim, "ylim")
+    plim = _as_phase_lim(phase_lim)
     fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(7, 5.2))
     ax_m, ax_p = fig.subplots(2, 1, sharex=True,
                               gridspec_kw={"height_ratios": [2, 1]})
-    diag_offdiag(f, H, ax=ax_m, labels=labels, ylabel=ylabel, ylim=ylim)
+    diag_offdiag(f, H, ax=ax_m, labels=labels, ylabel=ylabel, ylim=ylim,
+                 offdiag_label=offdiag_label)
     ax_m.set_xlabel("")
     n = min(H.shape[1], H.shape[2])
     for i in range(n):
         ax_p.semilogx(f, np.degrees(np.angle(H[:, i, i])))
-    ax_p.set_ylim(-200, 200)
-    ax_p.set_yticks([-180, -90, 0, 90, 180])
+    _set_phase_axis(ax_p, plim)
     ax_p.set_xlabel(LABELS["freq"])
     ax_p.set_ylabel(LABELS["phase"])
     fig.tight_layout()

@@ -102,20 +102,39 @@ def test_high_frequency_gain_is_mass_matrix(setup):
 
 
 # --- Table 5.2 / 5.3 --------------------------------------------------------
-def test_table_5_2_is_the_real_part_to_every_printed_digit(setup):
+def test_table_5_3_is_the_real_part_to_every_printed_digit(setup):
+    """Table 5.3 prints real(evalfr(Gu, j wc)): the rebuilt plant's real part
+    agrees to the printed decimal (Table 5.2 prints the same numbers)."""
     H = freqresp(setup["Gu"], WC_DEC)[0]
-    res = report.compare(H.real, TABLE_5_2, decimals=1)
+    res = report.compare(H.real, reported.TABLE_5_3, decimals=1)
     assert res["ok"], res["text"]
 
 
-def test_table_5_2_is_not_the_real_approximation(setup):
-    """The report's slip: the ALIGN approximation prints 399.0, not 398.9."""
+def test_table_5_2_real_approximation_on_the_rounding_boundary(setup):
+    """Table 5.2 prints H1 after the real approximation. The rebuilt plant's
+    approximation agrees to the printed decimal except (5,5) and (5,6):
+    398.954 where the report prints 398.9, 1e-5 (relative) beyond the
+    rounding boundary 398.95."""
     H = freqresp(setup["Gu"], WC_DEC)[0]
     H1 = decouple.real_approximation(H)
-    assert not report.compare(H1, TABLE_5_2, decimals=1)["ok"]
-    assert round(H1[4, 4], 1) == 399.0 and round(H.real[4, 4], 1) == 398.9
-    # ...but it is close, and nearly real already
+    err = np.abs(H1 - TABLE_5_2)
+    beyond = np.argwhere(err > 0.05)
+    assert beyond.tolist() == [[4, 4], [4, 5]]
+    assert_allclose(H1[4, 4], 398.954, atol=5e-4)
+    assert 0 < (err[4, 4] - 0.05) / abs(H1[4, 4]) < 2e-5
+    # the real part is on the other side of the boundary, and the two differ
+    # by less than the printed decimal: the plant is nearly real at 30 Hz
+    assert round(H.real[4, 4], 1) == 398.9
+    assert np.abs(H1 - H.real).max() < 0.05
     assert np.abs(H.imag).max() < 0.01 * np.abs(H).max()
+
+
+def test_table_5_3_printed_as_the_report_prints_it(setup):
+    """matrix_markdown(decimals=1) prints the real part as the report's %.1f."""
+    H = freqresp(setup["Gu"], WC_DEC)[0]
+    md = report.matrix_markdown(H.real, decimals=1)
+    rows = [[c.strip() for c in line.strip("|").split("|")] for line in md.splitlines()[2:]]
+    assert rows == [[f"{v:.1f}" for v in r] for r in TABLE_5_2]
 
 
 # --- Tables 5.4 / 5.5 -------------------------------------------------------

@@ -54,17 +54,22 @@ def fmt_number(x, sig: int = 3) -> str:
     return f"{x:.{sig}g}"
 
 
-def _cell(v, sig, zero) -> str:
-    """One table cell: a number (``sig`` digits, 0 below ``zero``) or text."""
+def _cell(v, sig, zero, decimals=None) -> str:
+    """One table cell: a number (``sig`` digits, or ``decimals`` decimals;
+    0 below ``zero``) or text."""
     if isinstance(v, str):
         return v.replace("|", "\\|").replace("\n", " ")
     if zero is not None and np.ndim(v) == 0 and not isinstance(v, (bool, np.bool_)) \
             and np.isfinite(v) and abs(v) <= zero:
         return "0"
+    if decimals is not None and not np.iscomplexobj(v):
+        out = f"{float(v):.{decimals}f}"
+        return out[1:] if out.startswith("-") and float(out) == 0 else out
     return fmt_number(v, sig)
 
 
-def markdown_table(rows, header, *, align=None, sig: int = 3, zero=None) -> str:
+def markdown_table(rows, header, *, align=None, sig: int = 3, zero=None,
+                   decimals=None) -> str:
     """THE Markdown table of the book: every table goes through here.
 
     Parameters
@@ -83,6 +88,10 @@ def markdown_table(rows, header, *, align=None, sig: int = 3, zero=None) -> str:
     zero : float, optional
         Numbers with ``|x| <= zero`` print as ``0`` (rounding noise of an
         exact zero, e.g. ``-5.55e-17``).
+    decimals : int, optional
+        Print real numbers with this many decimals instead of ``sig``
+        significant digits (as a report printed with ``%.1f``); ``-0.0``
+        prints as ``0.0``.
 
     Returns
     -------
@@ -98,8 +107,8 @@ def markdown_table(rows, header, *, align=None, sig: int = 3, zero=None) -> str:
         not an integer.
     ValueError
         If a row does not have one cell per column, ``align`` does not
-        have one of ``l, r, c`` per column, ``sig < 1`` or ``zero`` is
-        negative.
+        have one of ``l, r, c`` per column, ``sig < 1``, ``zero`` is
+        negative or ``decimals < 0``.
 
     Examples
     --------
@@ -109,8 +118,14 @@ def markdown_table(rows, header, *, align=None, sig: int = 3, zero=None) -> str:
     |:---|---:|
     | x | 1.23 |
     | y | 0 |
+    >>> print(markdown_table([[398.9537, -0.01]], ["a", "b"], decimals=1), end="")
+    | a | b |
+    |---:|---:|
+    | 399.0 | 0.0 |
     """
     sig = as_int(sig, "sig", minimum=1)
+    if decimals is not None:
+        decimals = as_int(decimals, "decimals", minimum=0)
     if zero is not None:
         from decoupling._validate import as_nonnegative
 
@@ -145,13 +160,13 @@ def markdown_table(rows, header, *, align=None, sig: int = 3, zero=None) -> str:
                     v, (bool, np.bool_)) or not np.isscalar(v)):
                 raise TypeError(f"rows[{i}][{j}] must be a string or a number, "
                                 f"got {type(v).__name__}")
-            cells.append(_cell(v, sig, zero))
+            cells.append(_cell(v, sig, zero, decimals))
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
 def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None,
-                    zero: float | None = 1e-12) -> str:
+                    zero: float | None = 1e-12, decimals=None) -> str:
     """A matrix as a Markdown table (:func:`markdown_table`).
 
     Parameters
@@ -163,6 +178,9 @@ def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None,
     zero : float, optional
         Entries with ``|a| <= zero * max|A|`` print as ``0``: rounding noise
         of an exact zero (default ``1e-12``); ``None`` prints every digit.
+    decimals : int, optional
+        Print real entries with this many decimals instead of ``sig``
+        significant digits (see :func:`markdown_table`).
 
     Returns
     -------
@@ -171,9 +189,10 @@ def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None,
     Raises
     ------
     TypeError, ValueError
-        If ``A`` is not a finite 1-D or 2-D numeric array, ``sig`` is not a
-        positive integer, ``row_names``/``col_names`` do not hold one
-        string per row/column, or ``zero`` is negative.
+        If ``A`` is not a finite 1-D or 2-D numeric array, ``sig`` or
+        ``decimals`` is not an integer (``sig >= 1``, ``decimals >= 0``),
+        ``row_names``/``col_names`` do not hold one string per row/column,
+        or ``zero`` is negative.
     """
     A = np.atleast_2d(as_array(A, "A", ndim=(1, 2), allow_complex=True))
     sig = as_int(sig, "sig", minimum=1)
@@ -193,7 +212,8 @@ def matrix_markdown(A, *, sig: int = 3, row_names=None, col_names=None,
             for i in range(p)]
     header = ([" "] if row_names else []) + cols
     align = (["l"] if row_names else []) + ["r"] * m
-    return markdown_table(rows, header, align=align, sig=sig, zero=tol)
+    return markdown_table(rows, header, align=align, sig=sig, zero=tol,
+                          decimals=decimals)
 
 
 class Agreement(dict):

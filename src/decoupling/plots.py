@@ -139,6 +139,20 @@ def _as_linear_lim(lim, name):
     return lo, hi
 
 
+def _set_phase_axis(ax, lim):
+    """Phase limits and ticks: ``lim`` with ticks every 45 deg (spans up to
+    180 deg) or 90 deg; None: -200 to 200 with ticks every 90 deg."""
+    if lim is None:
+        ax.set_ylim(-200, 200)
+        ax.set_yticks([-180, -90, 0, 90, 180])
+        return
+    lo, hi = lim
+    step = 45.0 if hi - lo <= 180 else 90.0
+    ax.set_ylim(lo, hi)
+    ax.set_yticks(np.arange(np.ceil(lo / step) * step, hi + 1e-9, step))
+
+
+
 def _as_channels(channels):
     """A non-empty list of ``(output, input)`` pairs of indices >= 0."""
     if isinstance(channels, (str, bytes)):
@@ -557,7 +571,8 @@ def rga_number(f, numbers, *, ax=None, ylim=None):
     return fig
 
 
-def loop_gains(f, gains, *, ax=None, fc=None, phase=False, ylim=None):
+def loop_gains(f, gains, *, ax=None, fc=None, ylim=None, phase=False,
+               phase_ax=None, phase_lim=(-180, 180), group=False):
     """Diagonal elements of loop gains (magnitude), with the crossover.
 
     Parameters
@@ -565,16 +580,24 @@ def loop_gains(f, gains, *, ax=None, fc=None, phase=False, ylim=None):
     f : array_like, shape (N,)
         Frequencies [Hz].
     gains : dict of str -> ndarray, shape (N, n, n)
-        Loop-gain frequency responses [-]; only the diagonal is drawn.
+        Loop gains (e.g. ``{"SVD": ..., "Jacobian": ...}``).
     ax : matplotlib.axes.Axes, optional
         Axes to draw on (default: a new figure).
     fc : float, optional
         Crossover frequency [Hz] to mark, > 0.
-    phase : bool
-        Add a phase panel [deg] under the magnitude (a new figure: ``ax``
-        must then be None).
     ylim : (float, float), optional
         Limits of the magnitude axis, ``0 < lo < hi``.
+    phase : bool
+        Add a phase panel [deg] under the magnitude, in a new figure
+        (``ax`` and ``phase_ax`` must then be None).
+    phase_ax : matplotlib.axes.Axes, optional
+        Draw the phase [deg] of the same diagonal elements on these axes
+        (e.g. a panel under ``ax``).
+    phase_lim : (float, float)
+        Limits of the phase axis [deg], ``lo < hi``.
+    group : bool
+        One colour and one legend entry per loop gain (``"<name> L(i,i)"``)
+        instead of one colour per diagonal element.
 
     Returns
     -------
@@ -584,42 +607,55 @@ def loop_gains(f, gains, *, ax=None, fc=None, phase=False, ylim=None):
     ------
     TypeError
         If ``f`` or a loop gain is not numeric (``f`` complex), ``gains`` is
-        not a dict, ``ax`` is not an Axes, ``fc`` not a real number,
-        ``phase`` not a bool or ``ylim`` not a pair.
+        not a dict, ``ax`` or ``phase_ax`` is not an Axes, ``fc`` not a
+        real number, ``ylim``/``phase_lim`` not a pair of real numbers, or
+        ``phase``/``group`` not a bool.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, a loop gain is
         not ``(N, n, n)``, not finite or has not one matrix per frequency,
         ``fc`` is not positive and finite, ``ylim`` is not ``0 < lo < hi``,
-        or ``phase`` is True and ``ax`` is given.
+        ``phase_lim`` not ``lo < hi``, or ``phase`` is True and ``ax`` or
+        ``phase_ax`` is given.
     """
     f = as_frequencies(f, "f", unit="Hz")
     data = {}
-    for name, L in _as_dict(gains, "gains").items():
+    for name, L in _as_dict(gains, "gains", empty=False).items():
         L = _square_response(L, f"gains[{name!r}]")
         _check_n(f, L, f"gains[{name!r}]")
         data[name] = L
     fc = None if fc is None else as_positive(fc, "fc")
-    phase = as_bool(phase, "phase")
     ylim = _as_lim(ylim, "ylim")
+    plim = _as_linear_lim(phase_lim, "phase_lim")
+    phase = as_bool(phase, "phase")
+    group = as_bool(group, "group")
+    if phase_ax is not None:
+        from matplotlib.axes import Axes
+
+        if not isinstance(phase_ax, Axes):
+            raise TypeError(f"phase_ax must be a matplotlib Axes, got "
+                            f"{type(phase_ax).__name__}")
     if phase:
         import matplotlib.pyplot as plt
 
-        if ax is not None:
+        if ax is not None or phase_ax is not None:
             raise ValueError("phase=True draws two panels in a new figure: "
-                             "ax must be None")
+                             "ax must be None (and phase_ax too)")
         fig = plt.figure(figsize=(7, 5.2))
-        ax, ax_p = fig.subplots(2, 1, sharex=True,
-                                gridspec_kw={"height_ratios": [2, 1]})
+        ax, phase_ax = fig.subplots(2, 1, sharex=True,
+                                    gridspec_kw={"height_ratios": [2, 1]})
     else:
         fig, ax = _fig_ax(ax)
     styles = ["-", "--", ":", "-."]
     for k, (name, L) in enumerate(data.items()):
         for i in range(L.shape[1]):
-            ax.loglog(f, np.abs(L[:, i, i]), color=f"C{i}", ls=styles[k % 4],
-                      label=f"{name} $L_{{{i + 1}{i + 1}}}$")
-            if phase:
-                ax_p.semilogx(f, np.degrees(np.angle(L[:, i, i])), color=f"C{i}",
-                              ls=styles[k % 4])
+            color = f"C{k}" if group else f"C{i}"
+            label = (f"{name} $L(i,i)$" if i == 0 else None) if group else \
+                f"{name} $L_{{{i + 1}{i + 1}}}$"
+            ax.loglog(f, np.abs(L[:, i, i]), color=color, ls=styles[k % 4],
+                      label=label)
+            if phase_ax is not None:
+                phase_ax.semilogx(f, np.degrees(np.angle(L[:, i, i])),
+                                  color=color, ls=styles[k % 4])
     ax.axhline(1.0, color="k", lw=0.8)
     if fc:
         ax.axvline(fc, color="k", ls="--", lw=0.8)
@@ -628,17 +664,18 @@ def loop_gains(f, gains, *, ax=None, fc=None, phase=False, ylim=None):
     ax.set_xlim(f[0], f[-1])
     if ylim:
         ax.set_ylim(*ylim)
-    ax.legend(loc="best", ncol=2)
+    ax.legend(loc="best", ncol=1 if group else 2)
+    if phase_ax is not None:
+        ax.set_xlabel("" if phase else ax.get_xlabel())
+        _set_phase_axis(phase_ax, plim)
+        phase_ax.set_xlim(f[0], f[-1])
+        phase_ax.set_xlabel(LABELS["freq"])
+        phase_ax.set_ylabel(LABELS["phase"])
+        if fc:
+            phase_ax.axvline(fc, color="k", ls="--", lw=0.8)
     if phase:
-        ax.set_xlabel("")
-        ax_p.set_ylim(-180, 180)
-        ax_p.set_yticks([-180, -90, 0, 90, 180])
-        ax_p.set_xlabel(LABELS["freq"])
-        ax_p.set_ylabel(LABELS["phase"])
         fig.tight_layout()
     return fig
-
-
 def _channel_responses(f, responses, channels):
     """Check a dict of responses ``(N, p, m)`` against ``f`` and the
     ``(output, input)`` channels; return it with arrays."""
@@ -673,7 +710,7 @@ def _draw_channels(axes, f, data, channels, labels, xlim=None):
 
 
 def transmissibility(f, responses, *, channels, labels=None, fig=None,
-                     ylim=(1e-4, 1e2), xlim=None):
+                     ylim=(1e-4, 1e2), xlim=None, ncols=None):
     """Transmissibility (absolute payload motion / ground motion) panels.
 
     Parameters
@@ -720,14 +757,21 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
     labels = as_names(labels, len(channels), "labels")
     ylim = _as_lim(ylim, "ylim")
     xlim = _as_lim(xlim, "xlim")
+    n = len(channels)
+    ncols = n if ncols is None else min(as_int(ncols, "ncols", minimum=1), n)
+    nrows = -(-n // ncols)
     fig = _check_fig(fig)
     if fig is None:
-        fig = plt.figure(figsize=(3.3 * len(channels), 3.4))
-    axes = fig.subplots(1, len(channels), sharey=True, squeeze=False)[0]
+        fig = plt.figure(figsize=(3.3 * ncols, 3.4 * nrows))
+    grid = fig.subplots(nrows, ncols, sharey=True, squeeze=False)
+    for ax in grid.ravel()[n:]:
+        ax.set_visible(False)
+    axes = grid.ravel()[:n]
     _draw_channels(axes, f, data, channels, labels, xlim)
     for ax in axes:
         ax.set_ylim(*ylim)
-    axes[0].set_ylabel(LABELS["transmissibility"])
+    for row in grid:
+        row[0].set_ylabel(LABELS["transmissibility"])
     axes[0].legend(loc="lower left")
     fig.tight_layout()
     return fig
@@ -805,7 +849,7 @@ def response_panels(f, responses, *, channels, ylabels, labels=None, fig=None,
 
 
 def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
-                      fig=None, ylim=None, phase_ylim=(-200, 200),
+                      fig=None, ylim=None, phase_lim=None,
                       offdiag_label="off-diagonal terms"):
     """Magnitude of diagonal vs off-diagonal elements, and the diagonal phase.
 
@@ -823,8 +867,9 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
         Figure to draw in (default: a new one).
     ylim : (float, float), optional
         Magnitude limits, ``0 < lo < hi``.
-    phase_ylim : (float, float)
-        Limits of the phase axis [deg], ``lo < hi``.
+    phase_lim : (float, float), optional
+        Limits of the phase axis [deg], ``lo < hi``, ticks every 45 or 90
+        deg (default: -200 to 200, ticks every 90 deg).
     offdiag_label : str
         Legend entry of the off-diagonal terms (see :func:`diag_offdiag`).
 
@@ -838,12 +883,12 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
     TypeError
         If ``f`` or ``H`` is not numeric (``f`` complex), a label or
         ``offdiag_label`` is not a string, ``fig`` is not a Figure or
-        ``ylim``/``phase_ylim`` not a pair.
+        ``ylim``/``phase_lim`` not a pair.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, ``H`` is not 3-D
         or not finite, its number of frequencies differs from ``f``'s,
         ``labels`` does not have one entry per diagonal element, ``ylim``
-        is not ``0 < lo < hi``, ``phase_ylim`` not ``lo < hi``, or
+        is not ``0 < lo < hi``, ``phase_lim`` not ``lo < hi``, or
         ``2 pi f`` hits a pole of the system (see
         :func:`decoupling.freqresp`).
     """
@@ -856,7 +901,7 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
     _check_n(f, H)
     labels = as_names(labels, min(H.shape[1], H.shape[2]), "labels")
     ylim = _as_lim(ylim, "ylim")
-    phase_ylim = _as_linear_lim(phase_ylim, "phase_ylim")
+    plim = _as_linear_lim(phase_lim, "phase_lim")
     fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(7, 5.2))
@@ -868,9 +913,7 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
     n = min(H.shape[1], H.shape[2])
     for i in range(n):
         ax_p.semilogx(f, np.degrees(np.angle(H[:, i, i])))
-    ax_p.set_ylim(*phase_ylim)
-    ax_p.set_yticks([v for v in (-180, -90, 0, 90, 180)
-                     if phase_ylim[0] <= v <= phase_ylim[1]])
+    _set_phase_axis(ax_p, plim)
     ax_p.set_xlabel(LABELS["freq"])
     ax_p.set_ylabel(LABELS["phase"])
     fig.tight_layout()

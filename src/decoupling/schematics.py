@@ -59,6 +59,7 @@ __all__ = [
     "plant_block",
     "gravimeter",
     "strut",
+    "test_model",
     "manipulator_2d",
     "manipulator_3d",
     "stewart_geometry",
@@ -927,6 +928,155 @@ def strut(*, ax=None, **overrides):
     ax.set_aspect("equal")
     ax.axis("off")
     return fig
+
+
+def test_model(*, spurious=False, ax=None, annotate=True, **overrides):
+    """The later version's test model drawn from its parameters.
+
+    The body ``l x h`` centred on its centre of mass {M}, the three struts
+    (spring, damper and force actuator in parallel, each measuring its own
+    elongation) at their joint points ``b_i`` along their directions
+    ``s_i``, and, with ``spurious=True``, the spurious mass on its spring
+    and damper at ``spurious_point``, moving along ``spurious_dir``. All
+    positions come from the parameters of
+    :func:`decoupling.plants.test_model`; the struts' length is not a
+    parameter of the model (the drawing uses ``0.45 min(l, h)``).
+
+    Parameters
+    ----------
+    spurious : bool
+        Draw the spurious mass.
+    ax : matplotlib.axes.Axes, optional
+    annotate : bool
+        Add the dimensions (``l, h, la, ha``), the joint and signal names
+        and the values of ``m, I, k, c`` (and ``mr, fr`` with
+        ``spurious``).
+    **overrides
+        Test model parameters (``la=0.3``, ``b=...``, ``mr=10``...), see
+        :data:`decoupling.plants.TEST_MODEL_PARAMETERS`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    TypeError
+        For an unknown or non-numeric parameter, ``spurious`` or
+        ``annotate`` not a bool, or ``ax`` that is not an Axes.
+    ValueError
+        For a bad parameter value (see :func:`decoupling.plants.test_model`).
+    """
+    from matplotlib.patches import Rectangle
+
+    from . import plants
+
+    spurious = as_bool(spurious, "spurious")
+    annotate = as_bool(annotate, "annotate")
+    plants.test_model(spurious=spurious, **overrides)     # checks everything
+    p = dict(plants.TEST_MODEL_PARAMETERS, **overrides)
+    l, h, la, ha = (float(p[k]) for k in ("l", "h", "la", "ha"))
+    if p["b"] is None:
+        b = np.array([[-l / 2, -ha], [-la, -h / 2], [la, -h / 2]])
+    else:
+        b = np.array(p["b"], dtype=float)
+    s = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 1.0]])
+    L = 0.5 * min(l, h)
+    fig, ax = _fig_ax(ax, figsize=(2.6 + 1.6 * l, 1.2 + 1.6 * h))
+    ax.add_patch(Rectangle((-l / 2, -h / 2), l, h, fc="0.92", ec="k", lw=1.5,
+                           zorder=1))
+    pts = [b, b - L * s]
+    mids = b - L * s / 2
+    for i, (bi, si) in enumerate(zip(b, s)):
+        g = bi - L * si
+        _strut_symbol(ax, g, bi, scale=L / 0.5)
+        _ground(ax, g, si, length=0.6 * L)
+        if annotate:
+            # signal names beside the strut, on the side away from the others
+            nrm = np.array([-si[1], si[0]])
+            others = np.delete(mids, i, axis=0).mean(axis=0)
+            if nrm @ (mids[i] - others) < 0:
+                nrm = -nrm
+            at = mids[i] + 0.42 * L * nrm
+            ha_txt = "center" if abs(nrm[0]) < 0.5 else ("left" if nrm[0] > 0 else "right")
+            ax.text(*at, rf"$\tau_{i + 1}$, $\mathcal{{L}}_{i + 1}$", fontsize=8,
+                    color="C3", ha=ha_txt, va="center", zorder=6)
+            pts.append(at + 0.5 * L * nrm)
+    if annotate:
+        # joint names, "b_1 = b_2" where joints coincide
+        done = set()
+        for i, bi in enumerate(b):
+            if i in done:
+                continue
+            same = [j for j in range(len(b)) if np.allclose(b[j], bi, atol=1e-9)]
+            done.update(same)
+            name = " = ".join(f"b_{j + 1}" for j in same)
+            ax.text(*(bi + 0.08 * L * np.array([1.0, 1.0])), f"${name}$",
+                    fontsize=8, color="C0", ha="left", va="bottom", zorder=6)
+    if spurious:
+        mr, fr = float(p["mr"]), float(p["fr"])
+        q = np.array([0.0, h / 2]) if p["spurious_point"] is None else \
+            np.array(p["spurious_point"], dtype=float)
+        e = np.array(p["spurious_dir"], dtype=float)
+        e = e / np.linalg.norm(e)
+        nrm = np.array([-e[1], e[0]])
+        if nrm @ q < 0:                     # the post points out of the body
+            nrm = -nrm
+        post = q + 0.4 * L * nrm
+        size = 0.4 * L
+        centre = post + 1.3 * L * e
+        ax.plot(*np.array([q, post]).T, color="C4", lw=1.2, zorder=4)
+        ax.plot(*np.array([post - 0.12 * L * nrm, post + 0.12 * L * nrm]).T,
+                color="C4", lw=1.4, zorder=4)
+        ax.plot(*_zigzag(post + 0.08 * L * nrm, centre - size / 2 * e
+                         + 0.08 * L * nrm, n=4, width=0.04 * L).T,
+                color="C4", lw=0.9, zorder=4)
+        _damper(ax, post - 0.08 * L * nrm, centre - size / 2 * e
+                - 0.08 * L * nrm, width=0.035 * L, color="C4", lw=0.9)
+        corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * size / 2
+        box = centre + corners[:, :1] * e + corners[:, 1:] * nrm
+        from matplotlib.patches import Polygon
+        ax.add_patch(Polygon(box, closed=True, fc="C4", ec="k", alpha=0.6,
+                             lw=0.8, zorder=5))
+        ax.plot(*q, "o", color="C4", ms=3, zorder=6)
+        pts.append(box)
+        if annotate:
+            ax.text(*(centre + 0.75 * size * nrm),
+                    f"$m_r$ = {mr:.3g} kg\n$f_r$ = {fr:.3g} Hz",
+                    fontsize=7, color="C4", ha="center", va="bottom", zorder=6)
+            pts.append(centre + 2.2 * size * nrm)
+    _frame(ax, (0.0, 0.0), r"$\{M\}$", size=0.22 * min(l, h) / 0.5 * 0.5)
+    if annotate:
+        d = 0.12 * min(l, h)
+        _dim(ax, (-l / 2, h / 2), (l / 2, h / 2), "$l$", offset=(0, -2 * d))
+        _dim(ax, (l / 2, -h / 2), (l / 2, h / 2), "$h$", offset=(d, 0))
+        if la != 0:
+            _dim(ax, (0, -h / 2), (la, -h / 2), "$l_a$", offset=(0, d))
+        if ha != 0:
+            _dim(ax, (-l / 2, 0), (-l / 2, -ha), "$h_a$", offset=(d, 0))
+        ax.plot([0, 0], [-h / 2, h / 2], color="0.6", lw=0.5, ls=":", zorder=0)
+        ax.plot([-l / 2, l / 2], [0, 0], color="0.6", lw=0.5, ls=":", zorder=0)
+        ax.text(0.0, 0.25 * h, f"$m$ = {float(p['m']):.4g} kg\n"
+                f"$I$ = {float(p['I']):.4g} kg m$^2$\n"
+                f"$k_i$ = {_fmt_values(p['k'])} N/m\n"
+                f"$c_i$ = {_fmt_values(p['c'])} N/(m/s)",
+                fontsize=7, ha="center", va="center", color="0.25", zorder=6)
+    allp = np.vstack([np.atleast_2d(x) for x in pts] +
+                     [[[-l / 2, -h / 2], [l / 2, h / 2]]])
+    pad = 0.25 * min(l, h)
+    ax.set_xlim(allp[:, 0].min() - pad, allp[:, 0].max() + pad)
+    ax.set_ylim(allp[:, 1].min() - pad, allp[:, 1].max() + pad)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    return fig
+
+
+def _fmt_values(v):
+    """One value (``15e3`` -> ``1.5e+04``) or the per-strut list."""
+    arr = np.atleast_1d(np.asarray(v, dtype=float))
+    if np.all(arr == arr[0]):
+        return f"{arr[0]:.4g}"
+    return ", ".join(f"{x:.4g}" for x in arr)
 
 
 # ----------------------------------------------------------------------

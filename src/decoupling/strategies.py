@@ -38,7 +38,7 @@ import numpy as np
 from . import decouple, design, metrics, plants
 from ._freqresp import freqresp
 from ._lti import transform
-from ._validate import as_int, as_positive, as_statespace
+from ._validate import as_bool, as_int, as_positive, as_statespace
 
 __all__ = ["STRATEGIES", "Comparison", "compare_strategies",
            "peak_transmissibility", "Merit", "figures_of_merit", "Case",
@@ -369,6 +369,11 @@ class Merit(NamedTuple):
         Where it is reached [Hz] (``nan`` if unstable).
     worst_open_loop : float
         :func:`peak_transmissibility` of the open loop [-], for reference.
+    max_gershgorin_wide : float
+        Largest Gershgorin radius of the decoupled plant over the whole
+        range of the transmissibility search (``peak_range`` of
+        :func:`figures_of_merit`, 200 log-spaced frequencies a decade) [-]:
+        how far from diagonal the plant is away from the crossover too.
 
     Raises
     ------
@@ -386,6 +391,7 @@ class Merit(NamedTuple):
     worst_transmissibility: float
     f_worst: float
     worst_open_loop: float
+    max_gershgorin_wide: float
 
 
 def _band(band, name="band"):
@@ -400,7 +406,7 @@ def _band(band, name="band"):
 
 
 def figures_of_merit(comparison, *, band=(0.5, 2.0), n=200,
-                     peak_range=(1e-3, 1e2), case="nominal"):
+                     peak_range=(1e-3, 1e2), case="nominal", peaks=True):
     """One :class:`Merit` row per strategy of a comparison.
 
     Parameters
@@ -418,6 +424,10 @@ def figures_of_merit(comparison, *, band=(0.5, 2.0), n=200,
         Range of the transmissibility peak search, multiples of ``fc`` [-].
     case : str
         Name of the case, copied into the rows.
+    peaks : bool
+        Search the transmissibility peaks (the slow part); if False,
+        ``worst_transmissibility``, ``f_worst`` and ``worst_open_loop`` are
+        NaN (for sweeps that need the decoupling and the stability only).
 
     Returns
     -------
@@ -429,12 +439,12 @@ def figures_of_merit(comparison, *, band=(0.5, 2.0), n=200,
     TypeError
         If ``comparison`` is not a :class:`Comparison`, ``band`` or
         ``peak_range`` is not a pair of real numbers, ``n`` is not an
-        integer or ``case`` not a string.
+        integer, ``case`` not a string or ``peaks`` not a bool.
     ValueError
         If ``band`` or ``peak_range`` is not ``(lo, hi)`` with
         ``0 < lo < hi``, ``n < 1``, or a decoupled plant is singular at the
         crossover (its RGA is undefined) or has a zero diagonal element in
-        the band (its Gershgorin radius is undefined).
+        the band or the search range (its Gershgorin radius is undefined).
     """
     if not isinstance(comparison, Comparison):
         raise TypeError(f"comparison must be a Comparison (from "
@@ -444,22 +454,29 @@ def figures_of_merit(comparison, *, band=(0.5, 2.0), n=200,
     n = as_int(n, "n", minimum=1)
     if not isinstance(case, str):
         raise TypeError(f"case must be a str, got {type(case).__name__}")
+    peaks = as_bool(peaks, "peaks")
     c = comparison
     wc = 2 * np.pi * c.fc
     w = wc * np.geomspace(lo, hi, n)
-    ol, _ = peak_transmissibility(c.T_ol, (plo * wc, phi * wc))
+    n_wide = max(2, int(np.ceil(200 * np.log10(phi / plo))) + 1)
+    w_wide = wc * np.geomspace(plo, phi, n_wide)
+    ol = peak_transmissibility(c.T_ol, (plo * wc, phi * wc))[0] if peaks \
+        else np.nan
     rows = []
     for key in STRATEGIES:
         P = c.decoupled[key]
         stable, worst = _stability(c.T_cl[key].A)
-        peak, w_peak = peak_transmissibility(c.T_cl[key], (plo * wc, phi * wc))
+        peak, w_peak = peak_transmissibility(c.T_cl[key], (plo * wc, phi * wc)) \
+            if peaks else (np.nan, np.nan)
         rows.append(Merit(
             plant=c.name, case=case, strategy=key,
             max_gershgorin=float(metrics.gershgorin_radii(freqresp(P, w)).max()),
             rga_number=float(metrics.rga_number(freqresp(P, wc))[0]),
             stable=bool(stable), max_pole_real=worst,
             worst_transmissibility=peak, f_worst=w_peak / (2 * np.pi),
-            worst_open_loop=ol))
+            worst_open_loop=ol,
+            max_gershgorin_wide=float(metrics.gershgorin_radii(
+                freqresp(P, w_wide)).max())))
     return rows
 
 
@@ -505,14 +522,15 @@ def _shifted(points, i, frac):
     return out
 
 
-def cases(plant="test model", *, error=0.10, offset=0.05, damping_factor=10.0):
+def cases(plant="test model", *, error=0.10, offset=0.05, damping_factor=10.0,
+          f_svd_spurious=7.0, **overrides):
     """The robustness cases of a plant (the nominal one first).
 
     * ``"nominal"``: plant and model are the same.
     * ``"spurious resonance"`` (test model only): the plant has the later
       version's extra mode (:func:`decoupling.plants.test_model` with
-      ``spurious=True``), the model does not; the SVD is taken at 7 Hz,
-      below that mode, as in the later version.
+      ``spurious=True``), the model does not; the SVD is taken at
+      ``f_svd_spurious`` (7 Hz, below that mode, as in the later version).
     * ``"mass +10 %"``, ``"inertia +10 %"``, ``"mass and inertia +10 %"``:
       the model's mass, inertia (all of them for the Stewart platform) or
       both are ``error`` too high; only the modal strategy uses them (a
@@ -537,6 +555,17 @@ def cases(plant="test model", *, error=0.10, offset=0.05, damping_factor=10.0):
         Relative offset of the third strut [-], > 0.
     damping_factor : float
         Damping of the first strut relative to the others [-], > 0.
+    f_svd_spurious : float
+        SVD frequency of the spurious-resonance case [Hz], > 0 (test model
+        only).
+    **overrides
+        Parameters of the nominal plant, passed to its builder
+        (:func:`decoupling.plants.test_model`, including the spurious
+        resonance's ``mr``, ``fr``, ``cr``;
+        :func:`decoupling.plants.gravimeter_model`;
+        :func:`decoupling.plants.stewart_model`); every case is built
+        around that nominal plant. A per-strut damping (3 values, test
+        model) is kept, its first entry times ``damping_factor``.
 
     Returns
     -------
@@ -545,64 +574,75 @@ def cases(plant="test model", *, error=0.10, offset=0.05, damping_factor=10.0):
     Raises
     ------
     ValueError
-        If ``plant`` is unknown or a factor is not positive and finite.
+        If ``plant`` is unknown, a factor or ``f_svd_spurious`` is not
+        positive and finite, or for a bad parameter value (see the plant's
+        builder).
     TypeError
-        If a factor is not a real number.
+        If a factor is not a real number, or for an unknown parameter
+        name or a non-numeric value (see the plant's builder).
     """
     plant = _plant_name(plant)
     error = as_positive(error, "error")
     offset = as_positive(offset, "offset")
     damping_factor = as_positive(damping_factor, "damping_factor")
+    f_svd_spurious = as_positive(f_svd_spurious, "f_svd_spurious")
     pct = f"{error:.0%}".replace("%", " %")
     off = f"{offset:.0%}".replace("%", " %")
     scale = 1 + error
     out = []
     if plant == "test model":
-        p = plants.TEST_MODEL_PARAMETERS
-        nominal = plants.test_model()
-        b = np.array([[-p["l"] / 2, -p["ha"]], [-p["la"], -p["h"] / 2],
-                      [p["la"], -p["h"] / 2]])
-        c = np.array([p["c"] * damping_factor, p["c"], p["c"]])
+        nominal = plants.test_model(**overrides)        # checks the names
+        p = dict(plants.TEST_MODEL_PARAMETERS, **overrides)
+        if p["b"] is None:
+            b = np.array([[-p["l"] / 2, -p["ha"]], [-p["la"], -p["h"] / 2],
+                          [p["la"], -p["h"] / 2]])
+        else:
+            b = np.array(p["b"], dtype=float)
+        c = np.array(np.broadcast_to(np.asarray(p["c"], dtype=float), (3,)))
+        c[0] *= damping_factor
+
+        def variant(**changes):
+            return plants.test_model(**dict(overrides, **changes))
+
         out += [Case("nominal", nominal, nominal, None),
-                Case("spurious resonance", plants.test_model(spurious=True),
-                     nominal, 7.0),
-                Case(f"mass +{pct}", nominal,
-                     plants.test_model(m=p["m"] * scale), None),
-                Case(f"inertia +{pct}", nominal,
-                     plants.test_model(I=p["I"] * scale), None),
+                Case("spurious resonance", variant(spurious=True),
+                     nominal, f_svd_spurious),
+                Case(f"mass +{pct}", nominal, variant(m=p["m"] * scale), None),
+                Case(f"inertia +{pct}", nominal, variant(I=p["I"] * scale), None),
                 Case(f"mass and inertia +{pct}", nominal,
-                     plants.test_model(m=p["m"] * scale, I=p["I"] * scale), None),
+                     variant(m=p["m"] * scale, I=p["I"] * scale), None),
                 Case(f"actuator 3 off by {off}",
-                     plants.test_model(b=_shifted(b, 2, offset)), nominal, None),
-                Case("non-proportional damping", plants.test_model(c=c),
-                     nominal, None)]
+                     variant(b=_shifted(b, 2, offset)), nominal, None),
+                Case("non-proportional damping", variant(c=c), nominal, None)]
         return out
     as_mech = plants.MechanicalModel.from_rigid_body
     if plant == "gravimeter":
-        p = plants.GRAVIMETER_PARAMETERS
-        rb = plants.gravimeter_model()
+        rb = plants.gravimeter_model(**overrides)
+        p = plants.gravimeter_parameters(**overrides)
         nominal = as_mech(rb)
         b = _shifted(rb.actuator_points, 2, offset)
         moved = rb.with_(actuator_points=b, spring_points=b)
         damp = rb.with_(damping=np.array([p["c"] * damping_factor, p["c"], p["c"]]))
         wrong = {"mass": dict(m=p["m"] * scale), "inertia": dict(I=p["I"] * scale),
                  "both": dict(m=p["m"] * scale, I=p["I"] * scale)}
-        models = {k: as_mech(plants.gravimeter_model(**v)) for k, v in wrong.items()}
+        models = {k: as_mech(plants.gravimeter_model(**dict(overrides, **v)))
+                  for k, v in wrong.items()}
     else:
-        p = plants.STEWART_PARAMETERS
-        rb = plants.stewart_model()
+        rb = plants.stewart_model(**overrides)
+        p = dict(plants.STEWART_PARAMETERS, **overrides)
         nominal = as_mech(rb)
         a, b = np.array(p["a"], float), np.array(p["b"], float)
         shift = offset * b[2]
         a[2], b[2] = a[2] + shift, b[2] + shift
-        moved = plants.stewart_model(a=a, b=b)
+        moved = plants.stewart_model(**dict(overrides, a=a, b=b))
         c = np.array(rb.damping, dtype=float)
         c[0] *= damping_factor
         damp = rb.with_(damping=c)
-        inertia = tuple(np.array(p["inertia"]) * scale)
+        inertia = tuple(np.array(p["inertia"], dtype=float) * scale)
         wrong = {"mass": dict(m=p["m"] * scale), "inertia": dict(inertia=inertia),
                  "both": dict(m=p["m"] * scale, inertia=inertia)}
-        models = {k: as_mech(plants.stewart_model(**v)) for k, v in wrong.items()}
+        models = {k: as_mech(plants.stewart_model(**dict(overrides, **v)))
+                  for k, v in wrong.items()}
     out += [Case("nominal", nominal, nominal, None),
             Case(f"mass +{pct}", nominal, models["mass"], None),
             Case(f"inertia +{pct}", nominal, models["inertia"], None),
@@ -612,11 +652,13 @@ def cases(plant="test model", *, error=0.10, offset=0.05, damping_factor=10.0):
     return out
 
 
-def robustness(plant="test model", *, case_list=None, band=(0.5, 2.0), n=200):
+def robustness(plant="test model", *, case_list=None, fc=None, f_svd=None,
+               f0=None, band=(0.5, 2.0), n=200, peaks=True):
     """One :class:`Merit` row per robustness case and strategy.
 
     Each case is run through :func:`compare_strategies` with the plant's
-    :data:`PLANT_SETTINGS` (and the case's SVD frequency) and measured by
+    :data:`PLANT_SETTINGS` (unless ``fc``, ``f_svd`` or ``f0`` is given;
+    a case's own SVD frequency wins over both) and measured by
     :func:`figures_of_merit`. Nothing is asserted: the rows say what
     happens.
 
@@ -625,10 +667,16 @@ def robustness(plant="test model", *, case_list=None, band=(0.5, 2.0), n=200):
     plant : {"test model", "gravimeter", "Stewart platform"}
     case_list : list of Case, optional
         Default :func:`cases` of ``plant``.
+    fc, f_svd, f0 : float, optional
+        Crossover, SVD frequency and low-pass pole [Hz], > 0; default the
+        plant's :data:`PLANT_SETTINGS` (``f_svd`` defaults to ``fc`` when
+        only ``fc`` is given).
     band : (float, float)
         Control band, multiples of ``fc`` [-] (see :func:`figures_of_merit`).
     n : int
         Number of frequencies in the band.
+    peaks : bool
+        Search the transmissibility peaks (see :func:`figures_of_merit`).
 
     Returns
     -------
@@ -638,24 +686,31 @@ def robustness(plant="test model", *, case_list=None, band=(0.5, 2.0), n=200):
     Raises
     ------
     ValueError
-        If ``plant`` is unknown, for a bad ``band`` or ``n`` (see
-        :func:`figures_of_merit`), or if a case cannot be decoupled (see
-        :func:`compare_strategies`).
+        If ``plant`` is unknown, a frequency is not positive and finite,
+        for a bad ``band`` or ``n`` (see :func:`figures_of_merit`), or if a
+        case cannot be decoupled (see :func:`compare_strategies`).
     TypeError
-        If ``case_list`` does not hold :class:`Case` rows, or as
-        :func:`figures_of_merit`.
+        If ``case_list`` does not hold :class:`Case` rows, a frequency is
+        not a real number, or as :func:`figures_of_merit`.
     """
     plant = _plant_name(plant)
     todo = cases(plant) if case_list is None else list(case_list)
     if not all(isinstance(c, Case) for c in todo):
         raise TypeError("case_list must hold Case rows (see cases())")
-    s = PLANT_SETTINGS[plant]
+    s = dict(PLANT_SETTINGS[plant])
+    if fc is not None:
+        s["fc"] = as_positive(fc, "fc")
+        s["f_svd"] = s["fc"]
+    if f_svd is not None:
+        s["f_svd"] = as_positive(f_svd, "f_svd")
+    if f0 is not None:
+        s["f0"] = as_positive(f0, "f0")
     rows = []
     for c in todo:
         comp = compare_strategies(c.plant, c.model, fc=s["fc"],
                                   f_svd=s["f_svd"] if c.f_svd is None else c.f_svd,
                                   f0=s["f0"], name=plant)
-        rows += figures_of_merit(comp, band=band, n=n, case=c.name)
+        rows += figures_of_merit(comp, band=band, n=n, case=c.name, peaks=peaks)
     return rows
 
 

@@ -139,3 +139,16 @@ TABLE_5_5_V = _frozen([
     [-0.2, -0.5, 0.4, -0.4, -0.5, 0.3],
     [0.6, -0.06, -0.4, -0.4, 0.1, 0.6],
     [0.6, 0.06, 0.4, -0.4, -0.006, -0.6]])
+
+# ----------------------------------------------------------------------
+# The author's later version (svd-control.org), for the chapter "Three
+# ways to decouple"
+# ----------------------------------------------------------------------
+__all__ += ["LATER_TEST_MODEL_H1"]
+
+#: Later version, section "SVD Decoupling" of the comparison: real
+#: approximation of its test model's G(j wc), wc = 2 pi 10 rad/s [m/N]
+#: (printed with 2 significant digits)
+LATER_TEST_MODEL_H1 = _frozen([[-8e-06, 2.1e-06, -2.1e-06],
+                               [2.1e-06, -1.3e-06, -2.5e-08],
+                               [-2.1e-06, -2.5e-08, -1.3e-06]])

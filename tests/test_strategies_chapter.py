@@ -211,3 +211,86 @@ def test_test_model_schematic_bad_input():
         schematics.test_model(ax="x")
     with pytest.raises(ValueError, match="l must be"):
         schematics.test_model(l=-1.0)
+
+
+# ----------------------------------------------------------------------
+# the chapter
+# ----------------------------------------------------------------------
+def _parameters():
+    cells = json.loads(CHAPTER.read_text())["cells"]
+    src = next("".join(c["source"]) for c in cells
+               if "parameters" in c.get("metadata", {}).get("tags", []))
+    ns = {"np": np}
+    exec(compile(ast.parse(src), str(CHAPTER), "exec"), ns)
+    return ns
+
+
+def test_the_chapters_defaults_are_the_packages():
+    """With its default parameters the chapter's closing table is
+    strategies.summary(): same test model, same design frequencies, same
+    robustness sizes as strategies.cases()."""
+    p = _parameters()
+    for key in ("l", "h", "la", "ha", "m", "I", "k", "c", "mr", "fr", "cr"):
+        assert p[key] == plants.TEST_MODEL_PARAMETERS[key], key
+    s = strategies.PLANT_SETTINGS
+    assert (p["fc"], p["f_svd"]) == (s["test model"]["fc"], s["test model"]["f_svd"])
+    assert (p["fc_gravimeter"], p["f_svd_gravimeter"], p["f0"]) == (
+        s["gravimeter"]["fc"], s["gravimeter"]["f_svd"], s["gravimeter"]["f0"])
+    assert (p["fc_stewart"], p["f_svd_stewart"], p["f0"]) == (
+        s["Stewart platform"]["fc"], s["Stewart platform"]["f_svd"],
+        s["Stewart platform"]["f0"])
+    sig = inspect.signature(strategies.cases).parameters
+    for key in ("error", "offset", "damping_factor", "f_svd_spurious"):
+        assert p[key] == sig[key].default, key
+    assert p["band"] == inspect.signature(strategies.summary).parameters["band"].default
+
+
+def _table(md):
+    """Rows of a Markdown table (cells as strings), header and rule dropped."""
+    lines = [ln for ln in md.strip().splitlines()][2:]
+    return [[c.strip() for c in ln.strip().strip("|").split("|")] for ln in lines]
+
+
+def _fmt(x):
+    return report.fmt_number(x, 3)
+
+
+@pytest.mark.slow
+def test_the_chapter_run_with_other_parameters():
+    """papermill with k = 20e3 N/m and fc = 12 Hz: the summary's report-plant
+    rows are strategies.summary()'s, its test-model rows and the robustness
+    table those of the package functions called with the new parameters;
+    every figure and table is a displayed output."""
+    from _notebooks import displayed, execute, figures, glued
+
+    nb = execute("three_strategies", {"k": 20e3, "fc": 12.0})
+    assert len(figures(nb)) == len(displayed(nb, "image/png")) == 10
+    tables = glued(nb)
+    summary = _table(tables["tab-ts-summary-md"]["text/markdown"])
+    ref = strategies.summary()
+    p = _parameters()
+    model = plants.test_model(**dict({key: p[key] for key in ("l", "h", "la", "ha", "m", "I",
+                                                              "c")}, k=20e3))
+    mine = strategies.figures_of_merit(strategies.compare_strategies(
+        model, fc=12.0, f_svd=p["f_svd"], name="test model"), band=p["band"])
+    expected = ref[:6] + mine
+    assert len(summary) == 9
+    for row, r in zip(summary, expected):
+        assert row[:2] == [r.plant, r.strategy]
+        assert row[2:] == [_fmt(r.max_gershgorin), _fmt(r.rga_number),
+                           "yes" if r.stable else "no",
+                           f"{_fmt(r.worst_transmissibility)} ({_fmt(r.f_worst)} Hz)",
+                           _fmt(r.max_gershgorin_wide)]
+    assert mine[1].rga_number != ref[7].rga_number              # the parameters changed it
+    robust = _table(tables["tab-ts-robust-md"]["text/markdown"])
+    rows = strategies.robustness(
+        "test model", case_list=strategies.cases(
+            "test model", **{key: p[key] for key in ("l", "h", "la", "ha", "m", "I", "c",
+                                                     "mr", "fr", "cr")}, k=20e3),
+        fc=12.0, f_svd=p["f_svd"], band=p["band"])
+    assert len(robust) == len(rows) == 21
+    for row, r in zip(robust, rows):
+        assert row[:2] == [r.case, r.strategy]
+        assert row[2:] == [_fmt(r.max_gershgorin), _fmt(r.max_gershgorin_wide),
+                           _fmt(r.rga_number),
+                           _fmt(r.worst_transmissibility) if r.stable else "unstable"]

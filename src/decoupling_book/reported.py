@@ -187,3 +187,16 @@ SECTION_4_4 = _section(
     K_r=[[14, 4, -2], [4, 14, 2], [-2, 2, 12]],
     K=np.block([[np.diag([6.0, 6.0, 8.0]), np.zeros((3, 3))],
                 [np.zeros((3, 3)), np.array([[14, 4, -2], [4, 14, 2], [-2, 2, 12.0]])]]))
+
+# ----------------------------------------------------------------------
+# The author's later version (svd-control.org), for the chapter "Three
+# ways to decouple"
+# ----------------------------------------------------------------------
+__all__ += ["LATER_TEST_MODEL_H1"]
+
+#: Later version, section "SVD Decoupling" of the comparison: real
+#: approximation of its test model's G(j wc), wc = 2 pi 10 rad/s [m/N]
+#: (printed with 2 significant digits)
+LATER_TEST_MODEL_H1 = _frozen([[-8e-06, 2.1e-06, -2.1e-06],
+                               [2.1e-06, -1.3e-06, -2.5e-08],
+                               [-2.1e-06, -2.5e-08, -1.3e-06]])

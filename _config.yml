@@ -74,6 +74,8 @@ sphinx:
     # MathJax 3, shipped with the site (see book/_ext/local_mathjax.py)
     mathjax_path: "mathjax/tex-chtml.js"
     nb_merge_streams: true
+    # Markdown outputs of cells (tables) are rendered as MyST, with tables
+    nb_render_markdown_format: myst
     autodoc_member_order: bysource
     autodoc_typehints: none
     napoleon_numpy_docstring: true

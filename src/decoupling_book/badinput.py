@@ -215,7 +215,7 @@ def _cases():
              lambda: report.compare(np.eye(2), np.eye(3), decimals=2)),
         Case("report.fmt_number", "a string",
              lambda: report.fmt_number("0.5")),
-    ] + _figure_cases() + _numerics_cases(G, wc)
+    ] + _figure_cases() + _numerics_cases(G, wc) + _strategy_cases()
 
 
 def _figure_cases():
@@ -256,6 +256,42 @@ def _figure_cases():
                                              report_digits=0)),
         Case("analytic_report.table_markdown", "`decimals=-1`",
              lambda: analytic_report.table_markdown("2.1", decimals=-1)),
+    ]
+
+
+def _strategy_cases():
+    """Modal decoupling and the three strategies (issue 17)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from decoupling import decouple, design, plants, schematics, strategies
+
+    M, K = np.diag([1.0, 2.0, 3.0]), np.diag([10.0, 20.0, 30.0])
+    B = np.eye(3)
+    return [
+        Case("decouple.modal_decoupling", "M not symmetric",
+             lambda: decouple.modal_decoupling(M + np.triu(np.ones((3, 3)), 1), K, B, B)),
+        Case("decouple.modal_decoupling", "a negative mass",
+             lambda: decouple.modal_decoupling(np.diag([1.0, -1.0, 3.0]), K, B, B)),
+        Case("decouple.modal_decoupling", "stiffness -K (not positive semi-definite)",
+             lambda: decouple.modal_decoupling(M, -K, B, B)),
+        Case("decouple.modal_decoupling", "K 2x2 for a 3x3 M",
+             lambda: decouple.modal_decoupling(M, K[:2, :2], B, B)),
+        Case("decouple.modal_decoupling", "two actuators for three modes",
+             lambda: decouple.modal_decoupling(M, K, B[:, :2], B)),
+        Case("decouple.modal_decoupled_plant", "Tin 2x2 for 3 inputs",
+             lambda: decouple.modal_decoupled_plant(plants.test_model().statespace(),
+                                                    np.eye(2), np.eye(3))),
+        Case("design.lead_controller", "`phase=90` deg of lead",
+             lambda: design.lead_controller(plants.test_model().statespace(),
+                                            2 * np.pi * 10, phase=90)),
+        Case("strategies.compare_strategies", "`controller='pid'`",
+             lambda: strategies.compare_strategies(plants.test_model(), fc=10.0,
+                                                   controller="pid")),
+        Case("strategies.cases", "a gravimeter parameter for the Stewart platform",
+             lambda: strategies.cases("Stewart platform", la=0.3)),
+        Case("schematics.test_model", "unknown parameter `bogus=1.0`",
+             lambda: schematics.test_model(bogus=1.0)),
     ]
 
 

@@ -44,7 +44,7 @@ def lightly_damped(n_modes, p, m, *, zeta=0.005, seed=0):
 W = 2 * np.pi * np.logspace(-1, 3, 1500)
 
 
-@pytest.mark.parametrize("method", ["auto", "modal", "schur"])
+@pytest.mark.parametrize("method", ["auto", "modal", "block", "schur"])
 @pytest.mark.parametrize("name, G", [
     ("gravimeter", plants.gravimeter()),
     ("gravimeter, ground inputs", plants.gravimeter(disturbances=True)),
@@ -102,8 +102,9 @@ def test_jordan_block_closed_form_and_fallback():
     H = freqresp(G, w)
     np.testing.assert_allclose(H[:, 0, 0], expected, rtol=1e-12)
     assert rel_err(H, reference(G, w)) <= TOL
-    # the forced modal path is wrong here: that is why the fallback exists
-    assert rel_err(freqresp(G, w, method="modal"), reference(G, w)) > 1e-3
+    # the forced modal path cannot be right here: it says so
+    with pytest.raises(ValueError, match="modal"):
+        freqresp(G, w, method="modal")
 
 
 @pytest.mark.parametrize("delta", [1e-10, 1e-12, 1e-14])
@@ -173,11 +174,14 @@ def test_scalar_and_static_and_transfer_function():
                                rtol=1e-14)
 
 
-@pytest.mark.parametrize("method", ["auto", "modal", "schur"])
-def test_pole_on_imaginary_axis_raises(method):
+@pytest.mark.parametrize("method", ["auto", "modal", "block", "schur"])
+def test_pole_on_imaginary_axis_gives_inf_and_warns(method):
+    # 1 / (s^2 + 4): inf at omega = 2, with a warning naming it; exact at 1
     G = ct.ss([[0.0, 1.0], [-4.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], 0)
-    with pytest.raises(ValueError, match="pole"):
-        freqresp(G, [1.0, 2.0], method=method)
+    with pytest.warns(RuntimeWarning, match=r"omega = 2 rad/s is on a pole"):
+        H = freqresp(G, [1.0, 2.0], method=method)
+    assert np.isinf(H[1, 0, 0].real) and np.isnan(H[1, 0, 0].imag)
+    assert H[0, 0, 0] == pytest.approx(1 / 3, rel=1e-14)
     assert np.all(np.isfinite(freqresp(G, [1.0, 3.0], method=method)))
 
 
@@ -196,8 +200,8 @@ def test_bad_omega(bad, exc, match):
 def test_bad_system_and_method():
     with pytest.raises(TypeError, match="G must be"):
         freqresp(np.eye(2), [1.0])
-    with pytest.raises(ValueError, match="continuous"):
-        freqresp(ct.ss([[0.5]], [[1.0]], [[1.0]], 0, dt=0.1), [1.0])
+    with pytest.raises(ValueError, match=r"Nyquist frequency pi/dt = 31.4159"):
+        freqresp(ct.ss([[0.5]], [[1.0]], [[1.0]], 0, dt=0.1), [40.0])
     with pytest.raises(ValueError, match="method"):
         freqresp(plants.gravimeter(), [1.0], method="fast")
 

@@ -196,7 +196,7 @@ def test_fuzz_model_frequency_response(omega):
 
 
 @pytest.mark.parametrize("G", [None, "G", np.eye(3), [[1.0]],
-                               ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], 0.1),
+                               ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], 10.0),
                                ct.ss([[np.nan]], [[1.0]], [[1.0]], [[0.0]])])
 def test_freqresp_bad_systems(G):
     ok, _ = call(freqresp, G, [1.0], names=["G"])
@@ -204,9 +204,13 @@ def test_freqresp_bad_systems(G):
 
 
 def test_freqresp_at_a_pole_names_omega():
+    # inf + nan j at the pole, with a warning that names the frequency (as
+    # python-control); no numpy floating-point warning; exact elsewhere
     G = ct.ss([[0.0, 1.0], [-1.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]])
-    ok, exc = call(freqresp, G, [0.5, 1.0], names=["omega"])
-    assert not ok and "pole" in str(exc)
+    with pytest.warns(RuntimeWarning, match="omega = 1 rad/s is on a pole") as rec:
+        H = freqresp(G, [0.5, 1.0])
+    assert not [w for w in rec if any(s in str(w.message) for s in FP_WARNINGS)]
+    assert np.isinf(H[1, 0, 0].real) and H[0, 0, 0] == pytest.approx(1 / 0.75)
 
 
 # ----------------------------------------------------------------------

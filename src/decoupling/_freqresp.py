@@ -12,130 +12,221 @@ Algorithms
 ----------
 python-control evaluates ``C (sI - A)^{-1} B + D`` one frequency at a time
 (SLICOT's TB05AD: a Hessenberg form once, then one ``O(n^2 m)`` solve per
-frequency, each a Python call). :func:`freqresp` factors ``A`` once per call
-and then does the work for all frequencies at once:
+frequency, each a Python call). :func:`freqresp` balances ``A`` and
+factors it once per call, then does the work for all frequencies at once.
+``s`` is ``j omega`` (continuous time) or ``exp(j omega dt)`` (discrete
+time).
 
+Balancing
+    ``A`` is first balanced as LAPACK's ``gebal`` does
+    (:func:`scipy.linalg.matrix_balance`: a permutation and a diagonal
+    scaling by powers of 2, so exact): ``Ab = P^-1 A P``, ``Bb = P^-1 B``,
+    ``Cb = C P``, the same transfer function. A state scaling of
+    ``1e-4 ... 1e4`` (``|A_ij|`` from ``1e-8`` to ``1e8``) otherwise costs
+    six digits (``7e-7`` relative error, python-control's too); balanced,
+    the error is that of the well scaled system (``< 1e-13``).
 ``"modal"``
-    ``A = T diag(lambda) T^{-1}``, so that
-    ``G(jw) = sum_k (C t_k)(s_k B) / (jw - lambda_k) + D``: one complex
-    matrix product ``R @ W`` with ``R[i, k] = 1 / (j w_i - lambda_k)``,
-    shape (N, n), and ``W[k] = (C t_k) outer (s_k B)``, shape (n, p m).
-    Cost ``O(N n p m)``, a single BLAS call per block of frequencies.
+    ``Ab = X diag(lambda) X^{-1}`` (``numpy.linalg.eig``, unit columns), so
+    that ``G(s) = sum_k W_k / (s - lambda_k) + D`` with
+    ``W_k = (C x_k)(y_k B)`` (``y_k`` the rows of ``X^{-1}``): one complex
+    matrix product ``R @ W`` with ``R[i, k] = 1 / (s_i - lambda_k)``,
+    shape (N, n), and ``W`` of shape (n, p m). Cost ``O(N n p m)``, a single
+    BLAS call per block of frequencies.
+``"block"``
+    A block-diagonal Schur form (after Bavely and Stewart):
+    ``Ab = Z T Z^H`` (complex Schur form, ``Z`` unitary), then
+    ``T = Y diag(T_11, ..., T_KK) Y^{-1}`` with ``Y`` unit upper block
+    triangular (one small triangular Sylvester equation per block of ``Y``,
+    solved from the bottom up), and
+    ``G(s) = sum_b C_b (sI - T_bb)^{-1} B_b + D``. A block ``T_bb`` of size 1
+    is a modal term (evaluated as above); a larger block holds a cluster of
+    nearly defective eigenvalues, moved next to each other by unitary swaps
+    (LAPACK ``trexc``) and evaluated by back substitution, exact even for a
+    Jordan block. Which eigenvalues form clusters is decided by measuring
+    the rounding error of the sum (below). Cost ``O(n^3)`` once plus
+    ``O(N (n p m + sum_b n_b^2 m))``.
 ``"schur"``
-    ``A = Z T Z^H`` (complex Schur form, ``Z`` unitary, ``T`` upper
-    triangular), then the triangular systems ``(jw I - T) X = Z^H B`` are
-    solved for all frequencies at once by blocked back substitution (the
-    off-diagonal blocks are matrix products over all frequencies).
-    Cost ``O(N n^2 m)``, like TB05AD, but backward stable without any
-    condition on the eigenvectors (``Z`` is unitary): exact also for
-    defective ``A`` (Jordan blocks).
+    The same Schur form with one single block: the triangular systems
+    ``(sI - T) X = Z^H B`` solved for all frequencies at once by blocked
+    back substitution (the off-diagonal blocks are matrix products over all
+    frequencies). Cost ``O(N n^2 m)``, like TB05AD, and backward stable
+    without any condition on the eigenvectors.
 
-``"auto"`` (the default) takes the modal path when it is as accurate as a
-direct solve, and the Schur path otherwise. The modal result carries an
-error of about ``eps * cond(T)`` relative to the size of its terms, so the
-decision is made on the eigenvector matrix: the columns of ``T`` are unit
-vectors (LAPACK's ``geev``), and the modal path is used only if its
-1-norm condition number, estimated from the LU factors that also give
-``T^{-1} B`` (LAPACK ``gecon``, ``O(n^2)``), is ``cond_1(T) <= 1e4``
-(:data:`MODAL_COND_LIMIT`; error
-about ``1e4 eps = 2e-12``, far below the ``1e-9`` target). This one test
-also catches repeated and defective eigenvalues: a Jordan block of size
-``k >= 2`` gives computed eigenvectors that are parallel to about
-``eps^(1/k)`` (``cond(T) >~ 1/sqrt(eps) = 7e7``), and two eigenvalues
-``2 delta`` apart with nearly parallel eigenvectors give
-``cond(T) ~ 1/delta`` (a ``2x2`` block ``[[a, 1], [delta^2, a]]``); both
-take the exact Schur path. Repeated eigenvalues with a full set of well
-separated eigenvectors (a symmetric plant's twin modes) keep the fast path.
-A non-finite ``T`` also selects the Schur path.
+Choice of the path (``method="auto"``)
+--------------------------------------
+The modal path is taken when the 1-norm condition number of its unit
+eigenvector matrix, estimated from the LU factors that also give
+``X^{-1} B`` (LAPACK ``gecon``), is ``cond_1(X) <=`` :data:`MODAL_COND_LIMIT`
+``= 1e4``: its error is then below ``1e4 eps`` of its terms. Otherwise the
+block path is taken, which needs no condition on the eigenvectors:
+
+* A large ``cond(X)`` alone does not make modal sums inaccurate. The
+  computed modal form is the exact one of a matrix ``A + E`` with
+  ``A x_k - lambda_k x_k`` of order ``eps ||A||`` for every ``k``, which to
+  first order moves ``G`` as much as the ``eps ||A||`` backward error of the
+  direct solve (``y_j E x_k`` is bounded by ``eps ||A|| ||y_j||`` in both).
+  What a modal sum adds is the rounding of the sum itself,
+  ``eps * S(s)`` with ``S(s) = sum_b |C_b (sI - T_bb)^{-1} B_b|`` (entry by
+  entry): large only when large terms cancel, i.e. for eigenvalues that are
+  close *and* have nearly parallel eigenvectors (a nearly defective
+  cluster, or a Jordan block). A dense random similarity (``A = T Lambda
+  T^{-1}`` with standard normal ``T``, ``cond(T) ~ 1e3``, eigenvector
+  matrix ``cond ~ 1e4 .. 1e5``) gives ``eps S / max|G| ~ 3e-16``: no
+  cancellation, and the modal sum is as accurate as the direct solve (its
+  error against a reference refined in extended precision is within a
+  factor 2 of python-control's own, both set by the conditioning of the
+  eigenvalues, ``~ eps ||A|| kappa / (zeta omega)``).
+* So the block path starts with 1 x 1 blocks (the eigenvectors of ``T``
+  by back substitution, ``Y^{-1}`` triangular) and accepts the result when
+  ``eps * max S <=`` :data:`CANCEL_TOL` ``* max|G|`` (``1e-13``; measured:
+  the estimate is within a factor 2 of the true error of the triangular
+  modal form). Otherwise the blocks whose terms alone exceed a tenth of
+  that budget are merged with their flagged neighbours (eigenvalues closer
+  than twice their distance to the evaluated ``s``), reordered together and
+  evaluated as one block each; a second failure merges all flagged blocks
+  into one, a third takes the ``"schur"`` path. The eigenvector matrix's
+  ``LU`` solve (the ``"modal"`` path) is avoided here: with ill-conditioned
+  eigenvectors its error is up to 50 times ``eps S``, the triangular
+  ``Y^{-1}`` of the Schur form stays at ``eps S``.
+* A Hessenberg form with batched solves was measured too: it is as costly
+  per frequency as the Schur path (``O(n^2 m)`` per frequency for the
+  elimination and back substitution), so it cannot reach 10 times
+  TB05AD's speed.
+
+Measured on the benchmark's 300-state, 6 x 6, lightly damped system with a
+dense standard normal similarity (``make bench``): the Schur path is 2-3
+times as fast as python-control, the block path 20-40 times, at the
+accuracy of python-control (see README, "Speed").
+
+``method="modal"`` forces the eigenvector path; if ``cond_1(X)`` is above
+the limit, the result is checked by the same measure of its rounding error
+(with a margin of 100 for the ``LU`` solve) and a ``ValueError`` is raised
+when it fails (a Jordan block): it never returns a silently wrong result.
+
+Poles on the axis
+-----------------
+A frequency is on a pole when ``|s - lambda_k| <= 100 eps kappa_k
+|lambda_k|`` for an eigenvalue ``lambda_k`` of the balanced ``A``, with
+``kappa_k = ||x_k|| ||y_k|| / |y_k^H x_k|`` its condition number (capped at
+``1 / sqrt(eps)``): relative to each eigenvalue's own size and
+conditioning, so that a stable pole at ``-1e-5`` rad/s beside a 20 kHz
+mode, or poles spread from ``-1e-8`` to ``-1e8`` rad/s, are not taken for
+poles on the axis at ``omega = 0``. There, as in python-control, the
+response is ``inf + nan j`` and a ``RuntimeWarning`` names the frequency;
+the other frequencies are exact. Eigenvalues inside a cluster of the block
+path or on the Schur path are tested with their ``kappa`` computed from
+the triangular form.
 """
 from __future__ import annotations
+
+import warnings
 
 import numpy as np
 
 from ._validate import as_frequencies, as_statespace
 
-__all__ = ["freqresp", "evalfr", "MODAL_COND_LIMIT", "lightly_damped_system"]
+__all__ = ["freqresp", "evalfr", "MODAL_COND_LIMIT", "CANCEL_TOL",
+           "lightly_damped_system", "ill_conditioned_system"]
 
 #: Largest condition number of the (unit-column) eigenvector matrix for which
 #: ``method="auto"`` uses the modal path.
 MODAL_COND_LIMIT = 1e4
 
+#: Largest estimated rounding error of a (block) modal sum, relative to
+#: ``max|G|``, that the block path accepts.
+CANCEL_TOL = 1e-13
+
+#: An eigenvalue is on the axis at ``s`` if ``|s - lambda| <= _POLE_TOL eps
+#: kappa |lambda|``.
+_POLE_TOL = 100.0
+
+#: Largest estimated error (relative to ``max|G|``) of ``method="modal"``
+#: when ``cond_1(X) > MODAL_COND_LIMIT``; above it, a ValueError.
+_FORCED_MODAL_TOL = 1e-10
+
+_EPS = np.finfo(float).eps
+_KAPPA_CAP = 1.0 / np.sqrt(_EPS)
+
 #: Target number of complex entries of the work arrays per block of
 #: frequencies (64 MiB).
 _BLOCK_ENTRIES = 1 << 22
 
-#: Entries of ``1 / (j w - lambda)`` computed per block (cache sized).
+#: Entries of ``1 / (s - lambda)`` computed per block (cache sized).
 _MODAL_BLOCK = 1 << 14
 
-_METHODS = ("auto", "modal", "schur")
+#: Clusters of the block path larger than this go to the Schur path.
+_MAX_CLUSTER = 64
+
+_METHODS = ("auto", "modal", "block", "schur")
 
 
 def freqresp(G, omega, *, method: str = "auto") -> np.ndarray:
-    """Frequency response ``G(j omega)`` of a continuous-time system.
+    """Frequency response ``G(j omega)`` (or ``G(e^{j omega dt})``) of a system.
 
     Parameters
     ----------
-    G : control.StateSpace or control.TransferFunction
-        Continuous-time LTI system with ``p`` outputs and ``m`` inputs.
+    G : control.StateSpace, control.TransferFunction, scipy.signal.lti or scipy.signal.dlti
+        LTI system with ``p`` outputs and ``m`` inputs, continuous time or
+        discrete time (``dt > 0``; ``dt=True`` counts as ``dt = 1``).
     omega : float or array_like, shape (N,)
-        Angular frequencies [rad/s], >= 0 (multiply Hz by ``2*pi``).
-    method : {"auto", "modal", "schur"}
+        Angular frequencies [rad/s], >= 0 (multiply Hz by ``2*pi``); for a
+        discrete-time system at most the Nyquist frequency ``pi / dt``.
+    method : {"auto", "modal", "block", "schur"}
         Algorithm (see the module notes). ``"auto"`` uses the eigenvector
-        (modal) form when its eigenvector matrix has ``cond(T) <=``
-        :data:`MODAL_COND_LIMIT` and the exact Schur form otherwise.
+        (modal) form when its eigenvector matrix has ``cond(X) <=``
+        :data:`MODAL_COND_LIMIT` and the block-diagonal Schur form
+        otherwise; ``"schur"`` is the exact (backward stable) reference.
 
     Returns
     -------
     H : ndarray, complex, shape (N, p, m)
-        ``H[k] = C (j omega_k I - A)^{-1} B + D``; python-control's
-        ``(p, m, N)`` with the frequency axis first.
+        ``H[k] = C (s_k I - A)^{-1} B + D`` with ``s_k = j omega_k``
+        (``exp(j omega_k dt)`` in discrete time); python-control's
+        ``(p, m, N)`` with the frequency axis first. ``inf + nan j`` at a
+        frequency on a pole (see Warns).
 
     Raises
     ------
     TypeError
         If ``G`` is not an LTI system, or ``omega`` is complex.
     ValueError
-        If ``omega`` is empty, negative or not finite, if ``G`` is discrete
-        time, if ``method`` is unknown, or if ``j omega`` is a pole of ``G``
-        (an eigenvalue of ``A`` within ``100 eps ||A||`` of ``j omega``).
+        If ``omega`` is empty, negative or not finite, or above the Nyquist
+        frequency of a discrete-time ``G``; if ``method`` is unknown; if
+        ``method="modal"`` cannot be accurate (nearly defective ``A``); if
+        the response overflows float64.
+
+    Warns
+    -----
+    RuntimeWarning
+        If a frequency is on a pole of ``G`` (``j omega`` an eigenvalue of
+        ``A`` to within ``100 eps kappa |lambda|``, see the module notes):
+        the warning names the frequencies, whose entries are ``inf + nan j``
+        as in python-control; the other frequencies are exact.
 
     Notes
     -----
-    Against ``control.frequency_response`` (SLICOT TB05AD) the two agree to
-    ``max|error| / max|G| < 1e-9`` on the book's plants, on dense
-    lightly damped systems of 300 states and on defective ``A`` (tests in
-    ``tests/test_freqresp.py``); ``benchmarks/bench_freqresp.py`` times
-    both.
+    Against ``control.frequency_response`` (SLICOT TB05AD) and against
+    references refined in extended precision the two agree to
+    ``max|error| / max|G| < 1e-9`` on the book's plants, on dense lightly
+    damped systems of 300 states, on ill-conditioned eigenvectors and on
+    defective ``A`` (tests in ``tests/test_freqresp.py`` and
+    ``tests/test_freqresp_systems.py``); ``benchmarks/bench_freqresp.py``
+    times both.
 
     Examples
     --------
     >>> import control as ct
     >>> freqresp(ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), [0.0]).shape
     (1, 1, 1)
+    >>> Gd = ct.c2d(ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), 0.01)
+    >>> abs(freqresp(Gd, [0.0])[0, 0, 0])            # DC gain kept
+    1.0000000000000002
     """
-    G = as_statespace(G)
+    G = as_statespace(G, allow_discrete=True)
     w = as_frequencies(omega)
-    if not isinstance(method, str) or method not in _METHODS:
-        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
-    A, B, C, D = (np.asarray(G.A, float), np.asarray(G.B, float),
-                  np.asarray(G.C, float), np.asarray(G.D, float))
-    n = A.shape[0]
-    if n == 0:
-        return np.broadcast_to(D.astype(complex), (w.size,) + D.shape).copy()
-    H = None
-    # huge omega: |j w - lambda|^2 overflows to inf and its terms to 0, the
-    # right limit (D); anything non-finite left at the end is an error
-    with np.errstate(over="ignore", invalid="ignore"):
-        if method in ("auto", "modal"):
-            lam, T = np.linalg.eig(A)
-            lu = _factor(T)
-            if method == "modal" or _cond_ok(T, lu):
-                H = _modal(lam, T, lu, B, C, D, w, _pole_tol(A))
-        if H is None:
-            H = _schur(A, B, C, D, w)
-    if not np.all(np.isfinite(H)):
-        raise ValueError("G(j omega) overflows float64: omega or the matrices "
-                         "of G are too large")
+    H, hit = _response(G, w, method)
+    if np.any(hit):
+        _warn_poles(G, w, hit)
     return H
 
 
@@ -144,50 +235,213 @@ def evalfr(G, omega: float) -> np.ndarray:
 
     Parameters
     ----------
-    G : control.StateSpace or control.TransferFunction
-        Continuous-time LTI system with ``p`` outputs and ``m`` inputs.
+    G : control.StateSpace, control.TransferFunction, scipy.signal.lti or scipy.signal.dlti
+        LTI system with ``p`` outputs and ``m`` inputs (continuous or
+        discrete time, as :func:`freqresp`).
     omega : float
-        Angular frequency [rad/s], >= 0.
+        Angular frequency [rad/s], >= 0 (at most ``pi / dt`` in discrete
+        time).
 
     Returns
     -------
     ndarray, complex, shape (p, m)
+        ``inf + nan j`` entries if ``omega`` is on a pole (with a warning).
 
     Raises
     ------
     TypeError, ValueError
         As :func:`freqresp`; ``ValueError`` also if ``omega`` is not a
         single frequency.
+
+    Warns
+    -----
+    RuntimeWarning
+        If ``omega`` is on a pole of ``G`` (as :func:`freqresp`).
     """
     if np.ndim(omega) != 0 and np.size(omega) != 1:
         raise ValueError(f"omega must be a single angular frequency [rad/s], "
                          f"got shape {np.shape(omega)}")
-    return freqresp(G, omega)[0]
+    G = as_statespace(G, allow_discrete=True)
+    w = as_frequencies(omega)
+    H, hit = _response(G, w, "auto")
+    if np.any(hit):
+        _warn_poles(G, w, hit)
+    return H[0]
+
+
+def _finite_response(G, omega, name: str = "omega") -> np.ndarray:
+    """:func:`freqresp` for callers that need finite values (no warning).
+
+    Raises
+    ------
+    ValueError
+        As :func:`freqresp`, and if a frequency is on a pole of ``G``; the
+        message names the argument ``name``.
+    """
+    G = as_statespace(G, allow_discrete=True)
+    w = as_frequencies(omega, name)
+    H, hit = _response(G, w, "auto")
+    if np.any(hit):
+        raise ValueError(f"{name} = {_listing(w[hit])} rad/s is on a pole of "
+                         f"G (j {name} is an eigenvalue of A): G is infinite "
+                         f"there; choose another {name}")
+    return H
 
 
 # ----------------------------------------------------------------------
+def _listing(values, most: int = 5) -> str:
+    vals = [f"{v:.6g}" for v in values[:most]]
+    more = f" and {values.size - most} more" if values.size > most else ""
+    return ", ".join(vals) + more
+
+
+def _warn_poles(G, w, hit):
+    where = ("j omega" if G.dt in (0, None) else "exp(j omega dt)")
+    warnings.warn(f"omega = {_listing(w[hit])} rad/s is on a pole of G ({where} "
+                  f"is an eigenvalue of A, to working precision): G is "
+                  f"infinite there, and freqresp returns inf+nanj at "
+                  f"{'that frequency' if hit.sum() == 1 else 'those frequencies'}",
+                  RuntimeWarning, stacklevel=3)
+
+
+def _points(G, w):
+    """``s`` at every frequency, and whether ``G`` is continuous-time."""
+    if G.dt in (0, None):
+        return 1j * w, True
+    dt = 1.0 if G.dt is True else float(G.dt)
+    nyquist = np.pi / dt
+    if w.max() > nyquist * (1 + 4 * _EPS):
+        raise ValueError(f"omega must be at most the Nyquist frequency "
+                         f"pi/dt = {nyquist:.6g} rad/s of the discrete-time G "
+                         f"(dt = {dt:g} s), got max {w.max():.6g} rad/s")
+    return np.exp(1j * w * dt), False
+
+
+def _balance(A, B, C):
+    """``gebal`` permutation and power-of-2 scaling: ``Ab = P^-1 A P``."""
+    from scipy.linalg import matrix_balance
+
+    Ab, (scale, perm) = matrix_balance(A, permute=True, scale=True,
+                                       separate=True)
+    return Ab, B[perm] / scale[:, None], C[:, perm] * scale[None, :]
+
+
+def _response(G, w, method):
+    """``(H, hit)``: the response and the frequencies on a pole (bool, (N,))."""
+    if not isinstance(method, str) or method not in _METHODS:
+        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
+    s, cont = _points(G, w)
+    A, B, C, D = (np.asarray(G.A, float), np.asarray(G.B, float),
+                  np.asarray(G.C, float), np.asarray(G.D, float))
+    n = A.shape[0]
+    if n == 0:
+        H = np.broadcast_to(D.astype(complex), (w.size,) + D.shape).copy()
+        return H, np.zeros(w.size, bool)
+    A, B, C = _balance(A, B, C)
+    out = None
+    # huge omega: |j w - lambda|^2 overflows to inf and its terms to 0, the
+    # right limit (D); a frequency on a pole gives inf/nan, replaced below
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        if method in ("auto", "modal"):
+            out = _modal_path(A, B, C, D, s, cont, forced=method == "modal")
+        if out is None and method in ("auto", "block"):
+            out = _block_path(A, B, C, D, s, cont)
+        if out is None:
+            out = _schur_path(A, B, C, D, s, cont)
+    H, hit = out
+    if np.any(hit):
+        H[hit] = complex(np.inf, np.nan)
+    if not np.all(np.isfinite(H[~hit])):
+        raise ValueError("G(j omega) overflows float64: omega or the matrices "
+                         "of G are too large")
+    return H, hit
+
+
+# ----------------------------------------------------------------------
+# poles on the axis
+def _near_axis(lam, s, cont, bound):
+    """Indices of eigenvalues that may be within ``bound`` of some ``s``."""
+    if cont:
+        dist = np.abs(lam.real)
+    else:
+        dist = np.abs(np.abs(lam) - 1.0)
+    return np.flatnonzero(dist <= bound)
+
+
+def _hits(lam, tol, s):
+    """Frequencies with ``|s - lambda_k| <= tol_k`` for some ``k``."""
+    hit = np.zeros(s.size, bool)
+    if lam.size:
+        hit |= np.any(np.abs(s[:, None] - lam[None, :]) <= tol[None, :], axis=1)
+    return hit
+
+
+def _pole_bound(lam, kappa_max):
+    return _POLE_TOL * _EPS * min(kappa_max, _KAPPA_CAP) * np.abs(lam)
+
+
+def _kappa_triangular(T, k):
+    """Condition number of the eigenvalue ``T[k, k]`` of upper triangular T."""
+    from scipy.linalg import solve_triangular
+
+    t = T[k, k]
+    n = T.shape[0]
+    x = np.ones(1, complex)
+    u = np.ones(1, complex)
+    try:
+        if k > 0:
+            M = T[:k, :k] - t * np.eye(k)
+            x = np.concatenate([solve_triangular(M, -T[:k, k]), x])
+        if k + 1 < n:
+            M = T[k + 1:, k + 1:] - t * np.eye(n - k - 1)
+            u = np.concatenate([u, solve_triangular(M, -T[k, k + 1:], trans="T")])
+    except np.linalg.LinAlgError:            # exactly repeated eigenvalue
+        return _KAPPA_CAP
+    kappa = np.linalg.norm(x) * np.linalg.norm(u)
+    return float(kappa) if np.isfinite(kappa) else _KAPPA_CAP
+
+
+def _hits_triangular(T, s, cont, positions=None):
+    """Pole test for eigenvalues on the diagonal of a triangular T."""
+    lam = np.diag(T)
+    idx = np.arange(lam.size) if positions is None else np.asarray(positions)
+    cand = idx[_near_axis(lam[idx], s, cont,
+                          _pole_bound(lam[idx], _KAPPA_CAP))]
+    if cand.size == 0:
+        return np.zeros(s.size, bool)
+    kap = np.array([_kappa_triangular(T, k) for k in cand])
+    return _hits(lam[cand], _POLE_TOL * _EPS * np.minimum(kap, _KAPPA_CAP)
+                 * np.abs(lam[cand]), s)
+
+
+# ----------------------------------------------------------------------
+# modal path (eigenvectors)
 def _factor(T):
     """LU factors of the eigenvector matrix (None if it is not finite)."""
     from scipy.linalg import lu_factor
 
     if not np.all(np.isfinite(T)):
         return None
-    import warnings
-
     with warnings.catch_warnings():          # exactly singular T: rcond = 0
         warnings.simplefilter("ignore")
         return lu_factor(T, check_finite=False)
 
 
-def _cond_ok(T, lu) -> bool:
-    """True when ``cond_1(T) <= MODAL_COND_LIMIT`` (LAPACK ``zgecon``)."""
+def _rcond(T, lu) -> float:
+    """Reciprocal 1-norm condition number estimate (LAPACK ``gecon``)."""
     from scipy.linalg.lapack import get_lapack_funcs
 
     if lu is None:
-        return False
+        return 0.0
     gecon, = get_lapack_funcs(("gecon",), (lu[0],))
     rcond, info = gecon(lu[0], np.linalg.norm(T, 1), norm="1")
-    return bool(info == 0 and rcond > 0 and 1.0 / rcond <= MODAL_COND_LIMIT)
+    return float(rcond) if info == 0 and np.isfinite(rcond) else 0.0
+
+
+def _cond_ok(T, lu) -> bool:
+    """True when ``cond_1(T) <= MODAL_COND_LIMIT`` (LAPACK ``zgecon``)."""
+    rcond = _rcond(T, lu)
+    return bool(rcond > 0 and 1.0 / rcond <= MODAL_COND_LIMIT)
 
 
 def _modal_ok(T) -> bool:
@@ -195,70 +449,340 @@ def _modal_ok(T) -> bool:
     return _cond_ok(T, _factor(T))
 
 
-def _pole_tol(A) -> float:
-    return 100 * np.finfo(float).eps * max(np.linalg.norm(A, 1), 1.0)
+def _modal_path(A, B, C, D, s, cont, forced):
+    from scipy.linalg import lu_solve
+
+    n = A.shape[0]
+    lam, X = np.linalg.eig(A)
+    lu = _factor(X)
+    rcond = _rcond(X, lu)
+    if rcond <= n * _EPS:
+        if forced:
+            raise ValueError("method='modal' needs a diagonalisable A, but its "
+                             "eigenvector matrix is singular to working "
+                             "precision (defective A, e.g. a Jordan block): "
+                             "use method='auto' or 'schur'")
+        return None
+    ill = 1.0 / rcond > MODAL_COND_LIMIT
+    if ill and not forced:
+        return None
+    Bt = lu_solve(lu, B.astype(complex), check_finite=False)  # X^-1 B, (n, m)
+    Ct = C @ X                                               # (p, n)
+    H, S = _modal_sum(lam, Ct, Bt, D, s, cont, want_S=ill)
+    if ill:
+        est = 100 * _EPS * S.max() / np.abs(H).max()     # 100: the LU solve
+        if not est <= _FORCED_MODAL_TOL:
+            raise ValueError(f"method='modal' is inaccurate for this A: its "
+                             f"eigenvectors are nearly parallel (cond "
+                             f"{1 / rcond:.2g}, estimated error {est:.1g} of "
+                             f"max|G|; nearly defective eigenvalues): use "
+                             f"method='auto', 'block' or 'schur'")
+    # poles on the axis: kappa_k = ||row k of X^-1|| (unit columns)
+    kmax = 10 * n / (rcond * np.linalg.norm(X, 1))       # >= kappa_k
+    cand = _near_axis(lam, s, cont, _pole_bound(lam, kmax))
+    hit = np.zeros(s.size, bool)
+    if cand.size:
+        E = np.zeros((n, cand.size), complex)
+        E[cand, np.arange(cand.size)] = 1.0
+        rows = lu_solve(lu, E, trans=1, check_finite=False)  # X^-T e_k
+        kap = np.linalg.norm(rows, axis=0)
+        hit = _hits(lam[cand], _POLE_TOL * _EPS * np.minimum(kap, _KAPPA_CAP)
+                    * np.abs(lam[cand]), s)
+    return H, hit
 
 
-def _pole_error():
-    return ValueError("omega hits a pole of G on the imaginary axis "
-                      "(j omega I - A is singular)")
+def _modal_sum(lam, Ct, Bt, D, s, cont, want_S=False):
+    """``sum_k W_k / (s - lambda_k) + D`` (and ``sum_k |W_k| / |s - lambda_k|``).
+
+    Returns ``(H, S)`` of shapes (N, p, m); ``S`` is None unless asked.
+    """
+    n = lam.size
+    p, m = Ct.shape[0], Bt.shape[1]
+    N = s.size
+    W = (Ct.T[:, :, None] * Bt[:, None, :]).reshape(n, p * m)
+    Wa = np.abs(W) if want_S else None
+    H = np.empty((N, p * m), dtype=complex)
+    S = np.empty((N, p * m)) if want_S else None
+    Dr = D.reshape(1, p * m)
+    # 1 / (s - lambda) in real arithmetic, by cache-sized blocks
+    step = max(16, _MODAL_BLOCK // max(n, 1))
+    R = np.empty((min(step, N), n), dtype=complex)
+    if cont:
+        a = -lam.real
+        a2 = a * a
+    for i in range(0, N, step):
+        sb = s[i:i + step]
+        if cont:
+            b = sb.imag[:, None] - lam.imag[None, :]          # (Nb, n)
+            den = b * b
+            den += a2                                        # |s - lambda|^2
+            Rb = R[:b.shape[0]]
+            np.divide(a, den, out=Rb.real)
+        else:
+            ar = sb.real[:, None] - lam.real[None, :]
+            b = sb.imag[:, None] - lam.imag[None, :]
+            den = ar * ar + b * b
+            Rb = R[:b.shape[0]]
+            np.divide(ar, den, out=Rb.real)
+        np.divide(b, den, out=Rb.imag)
+        np.negative(Rb.imag, out=Rb.imag)
+        Hb = H[i:i + step]
+        np.matmul(Rb, W, out=Hb)
+        Hb += Dr                                             # while in cache
+        if want_S:
+            np.matmul(1.0 / np.sqrt(den), Wa, out=S[i:i + step])
+    return (H.reshape(N, p, m), None if S is None else S.reshape(N, p, m))
 
 
+# ----------------------------------------------------------------------
+# block-diagonal Schur path
+def _complex_schur(A):
+    from scipy.linalg import rsf2csf, schur
+
+    T, Z = schur(A)                                          # real Schur
+    return rsf2csf(T, Z)                                     # A = Z T Z^H
+
+
+def _decouple(T, starts):
+    """Unit upper block triangular ``Y`` with ``T Y = Y blockdiag(T)``.
+
+    ``starts``: block start indices, ending with ``n``. Block row by block
+    row from the bottom: ``T_II Y_IJ - Y_IJ T_JJ = -sum_{K>I} T_IK Y_KJ``.
+    """
+    from scipy.linalg.lapack import ztrsyl
+
+    n = T.shape[0]
+    Y = np.eye(n, dtype=complex)
+    d = np.diag(T)
+    size = np.diff(starts)
+    blk = np.repeat(np.arange(size.size), size)             # block of a column
+    single = size[blk] == 1
+    for I in range(size.size - 2, -1, -1):
+        r0, r1 = starts[I], starts[I + 1]
+        rhs = -(T[r0:r1, r1:] @ Y[r1:, r1:])                 # (bI, n - r1)
+        cols = np.arange(r1, n)
+        sc = single[r1:]
+        if r1 - r0 == 1:
+            if np.all(sc):
+                Y[r0, r1:] = rhs[0] / (d[r0] - d[r1:])
+                continue
+            Y[r0, cols[sc]] = rhs[0, sc] / (d[r0] - d[cols[sc]])
+        else:                                                # block row I
+            TI = T[r0:r1, r0:r1]
+            if np.any(sc):                                   # singleton columns
+                x = rhs[:, sc]
+                shift = d[cols[sc]]
+                for q in range(r1 - r0 - 1, -1, -1):
+                    if q + 1 < r1 - r0:
+                        x[q] -= TI[q, q + 1:] @ x[q + 1:]
+                    x[q] /= TI[q, q] - shift
+                Y[r0:r1, cols[sc]] = x
+        for J in np.unique(blk[r1:][~sc]):                   # block columns
+            c0, c1 = starts[J], starts[J + 1]
+            x, scale, info = ztrsyl(T[r0:r1, r0:r1], T[c0:c1, c0:c1],
+                                    rhs[:, c0 - r1:c1 - r1], isgn=-1)
+            Y[r0:r1, c0:c1] = x / scale if scale > 0 else np.inf
+    return Y
+
+
+def _reorder(T, Z, clusters):
+    """Move the members of every cluster next to each other (``ztrexc``).
+
+    ``clusters``: lists of current positions. Returns ``T, Z, starts``.
+    """
+    from scipy.linalg.lapack import ztrexc
+
+    n = T.shape[0]
+    label = np.arange(n)                     # label of the eigenvalue at i
+    for c, members in enumerate(clusters):
+        for k in members:
+            label[k] = n + c
+    order = list(range(n))                   # order[i]: original position
+    T = np.asfortranarray(T)
+    Z = np.asfortranarray(Z)
+    for c, members in enumerate(clusters):
+        members = sorted(members)
+        pos = [order.index(k) for k in members]
+        first = pos[0]
+        for i, k in enumerate(members[1:], start=1):
+            cur = order.index(k)
+            tgt = first + i
+            if cur != tgt:
+                T, Z, info = ztrexc(T, Z, cur + 1, tgt + 1)
+                if info != 0:
+                    raise np.linalg.LinAlgError("ztrexc failed")
+                order.insert(tgt, order.pop(cur))
+            first = order.index(members[0])
+    labs = label[order]
+    starts = [0] + [i for i in range(1, n) if labs[i] != labs[i - 1]
+                    or labs[i] < n] + [n]
+    return T, Z, np.array(starts)
+
+
+def _block_sums(T, starts, Ct, Bt, D, s, cont, want_S):
+    """``H`` and ``S`` of a block-diagonal form, and each block's peak term."""
+    n = T.shape[0]
+    size = np.diff(starts)
+    p, m = Ct.shape[0], Bt.shape[1]
+    N = s.size
+    one = starts[:-1][size == 1]
+    d = np.diag(T)
+    H, S = _modal_sum(d[one], Ct[:, one], Bt[one], D, s, cont, want_S)
+    # peak of each singleton term over the grid: max|W_k| / min_i |s_i - lambda_k|
+    peaks = np.empty(size.size)
+    r = np.abs(Ct[:, one]).max(axis=0) * np.abs(Bt[one]).max(axis=1)
+    peaks[size == 1] = r / _min_distance(d[one], s, cont)
+    for b in np.flatnonzero(size > 1):
+        c0, c1 = starts[b], starts[b + 1]
+        Hb = _triangular_block(T[c0:c1, c0:c1], Ct[:, c0:c1], Bt[c0:c1], s)
+        H += Hb
+        Ha = np.abs(Hb)
+        peaks[b] = Ha.max()
+        if want_S:
+            S += Ha
+    return H, S, peaks
+
+
+def _min_distance(lam, s, cont):
+    """``min_i |s_i - lambda_k|`` for every ``k``."""
+    if cont and lam.size:                    # nearest omega to Im(lambda)
+        w = np.sort(s.imag)
+        i = np.clip(np.searchsorted(w, lam.imag), 1, w.size - 1)
+        lo, hi = w[i - 1], w[np.minimum(i, w.size - 1)]
+        if w.size == 1:
+            lo = hi = w[0]
+        b = np.minimum(np.abs(lam.imag - lo), np.abs(lam.imag - hi))
+        return np.hypot(lam.real, b)
+    out = np.full(lam.size, np.inf)
+    step = max(1, _BLOCK_ENTRIES // max(lam.size, 1))
+    for i in range(0, s.size, step):
+        out = np.minimum(out, np.abs(s[i:i + step, None] - lam[None, :]).min(axis=0))
+    return out
+
+
+def _triangular_block(Tb, Cb, Bb, s):
+    """``Cb (sI - Tb)^{-1} Bb`` for all ``s`` (Tb small upper triangular)."""
+    k = Tb.shape[0]
+    m = Bb.shape[1]
+    out = np.empty((s.size, Cb.shape[0], m), dtype=complex)
+    step = _block(s.size, k * m)
+    for i in range(0, s.size, step):
+        sb = s[i:i + step]
+        X = np.empty((k, sb.size, m), dtype=complex)
+        for q in range(k - 1, -1, -1):
+            r = np.broadcast_to(Bb[q], (sb.size, m)).copy()
+            if q + 1 < k:
+                r += np.tensordot(Tb[q, q + 1:], X[q + 1:], axes=(0, 0))
+            X[q] = r / (sb - Tb[q, q])[:, None]
+        out[i:i + step] = np.einsum("pk,knm->npm", Cb, X)
+    return out
+
+
+def _components(adj):
+    """Connected components (lists of indices) of a symmetric bool matrix."""
+    from scipy.sparse.csgraph import connected_components
+
+    _, lab = connected_components(adj, directed=False)
+    groups = {}
+    for i, g in enumerate(lab):
+        groups.setdefault(int(g), []).append(i)
+    return list(groups.values())
+
+
+def _clusters(lam, dist, flagged, close):
+    """Groups of the flagged eigenvalues (positions) to evaluate together.
+
+    ``close``: connect two flagged eigenvalues closer than twice the larger
+    of their distances to the evaluated ``s`` (terms that can cancel);
+    otherwise all flagged eigenvalues form one group.
+    """
+    idx = np.flatnonzero(flagged)
+    if not close:
+        return [idx.tolist()]
+    L = lam[idx]
+    reach = 2 * dist[idx]
+    adj = np.abs(L[:, None] - L[None, :]) <= np.maximum(reach[:, None],
+                                                         reach[None, :])
+    return [idx[g].tolist() for g in _components(adj)]
+
+
+def _block_path(A, B, C, D, s, cont):
+    from scipy.linalg import solve_triangular
+
+    n = A.shape[0]
+    T, Z = _complex_schur(A)
+    d = np.diag(T)
+    # exactly (or to ~1e3 eps) repeated eigenvalues start in one cluster
+    ad = np.abs(d)
+    same = np.abs(d[:, None] - d[None, :]) <= 1e3 * _EPS * np.maximum(
+        ad[:, None], ad[None, :])
+    clusters = [c for c in _components(same) if len(c) > 1]
+    starts = np.arange(n + 1)
+    for attempt in range(3):
+        if clusters:
+            if max(len(c) for c in clusters) > _MAX_CLUSTER:
+                return None
+            T, Z, starts = _reorder(T, Z, clusters)
+        Y = _decouple(T, starts)
+        Bt = solve_triangular(Y, Z.conj().T @ B, unit_diagonal=True)
+        Ct = (C @ Z) @ Y
+        H, _, peaks = _block_sums(T, starts, Ct, Bt, D, s, cont, want_S=False)
+        scale = np.abs(H).max()
+        budget = CANCEL_TOL * scale / _EPS
+        ok = np.isfinite(scale) and np.all(np.isfinite(peaks))
+        if ok and peaks.sum() <= budget:
+            break                                            # cheap bound
+        if ok:
+            _, S, _ = _block_sums(T, starts, Ct, Bt, D, s, cont, want_S=True)
+            if S.max() <= budget:
+                break
+        flagged = ~(peaks <= 0.1 * budget) if np.isfinite(scale) else \
+            np.ones(peaks.size, bool)
+        if attempt == 2 or not np.any(flagged):
+            return None
+        # merge flagged blocks with their flagged neighbours (first), or all
+        # flagged blocks into one (second)
+        size = np.diff(starts)
+        blk_of = np.repeat(np.arange(size.size), size)
+        d = np.diag(T)
+        flag_pos = flagged[blk_of]
+        groups = _clusters(d, _min_distance(d, s, cont), flag_pos,
+                           close=attempt == 0)
+        merged = {}
+        for g in groups:                   # whole blocks stay together
+            key = min(g)
+            for k in g:
+                merged.setdefault(key, set()).update(
+                    range(starts[blk_of[k]], starts[blk_of[k] + 1]))
+        clusters = [sorted(v) for v in merged.values()]
+        clusters += [list(range(starts[b], starts[b + 1]))
+                     for b in np.flatnonzero((size > 1) & ~flagged)]
+        clusters = [c for c in clusters if len(c) > 1]
+        if not clusters:
+            return None
+    # poles on the axis: singletons and cluster members, kappa from T
+    return H, _hits_triangular(T, s, cont)
+
+
+# ----------------------------------------------------------------------
+# Schur path
 def _block(N, per_frequency):
     """Number of frequencies per block so that work arrays stay small."""
     return int(max(1, min(N, _BLOCK_ENTRIES // max(per_frequency, 1))))
 
 
-def _modal(lam, T, lu, B, C, D, w, tol):
-    from scipy.linalg import lu_solve
-
-    n, m = B.shape
-    p = C.shape[0]
-    if lu is None:
-        raise ValueError("the eigenvectors of A are not finite: use "
-                         "method='schur' (or 'auto')")
-    Bt = lu_solve(lu, B.astype(complex), check_finite=False)  # T^-1 B, (n, m)
-    Ct = C @ T                                               # (p, n)
-    W = (Ct.T[:, :, None] * Bt[:, None, :]).reshape(n, p * m)
-    H = np.empty((w.size, p * m), dtype=complex)
-    Dr = D.reshape(1, p * m)
-    # 1 / (j w - lambda) in real arithmetic, by cache-sized blocks
-    a = -lam.real
-    a2 = a * a
-    step = max(16, _MODAL_BLOCK // n)
-    R = np.empty((min(step, w.size), n), dtype=complex)
-    for s in range(0, w.size, step):
-        b = w[s:s + step, None] - lam.imag[None, :]          # (Nb, n)
-        den = b * b
-        den += a2                                            # |j w - lambda|^2
-        if den.min() <= tol * tol:
-            raise _pole_error()
-        Rb = R[:b.shape[0]]
-        np.divide(a, den, out=Rb.real)
-        np.divide(b, den, out=Rb.imag)
-        np.negative(Rb.imag, out=Rb.imag)
-        Hb = H[s:s + step]
-        np.matmul(Rb, W, out=Hb)
-        Hb += Dr                                             # while in cache
-    return H.reshape(w.size, p, m)
-
-
-def _schur(A, B, C, D, w, nb: int = 48):
-    from scipy.linalg import schur
-
-    Tm, Z = schur(A, output="complex")                       # A = Z T Z^H
+def _schur_path(A, B, C, D, s, cont, nb: int = 48):
+    Tm, Z = _complex_schur(A)
     n, m = B.shape
     p = C.shape[0]
     diag = np.diag(Tm).copy()
-    if np.abs(1j * w[:, None] - diag[None, :]).min() <= _pole_tol(A):
-        raise _pole_error()
     Bt = Z.conj().T @ B                                      # (n, m)
     Ct = C @ Z                                               # (p, n)
-    H = np.empty((w.size, p, m), dtype=complex)
-    step = _block(w.size, n * m)
-    for s in range(0, w.size, step):
-        jw = 1j * w[s:s + step]
-        Nb = jw.size
+    H = np.empty((s.size, p, m), dtype=complex)
+    step = _block(s.size, n * m)
+    for i in range(0, s.size, step):
+        sb = s[i:i + step]
+        Nb = sb.size
         X = np.empty((n, Nb, m), dtype=complex)
         X2 = X.reshape(n, Nb * m)
         for e in range(n, 0, -nb):                           # block rows
@@ -271,12 +795,40 @@ def _schur(A, B, C, D, w, nb: int = 48):
                 r = R[k - b0]
                 if k + 1 < e:
                     r += (Tm[k, k + 1:e] @ X2[k + 1:e]).reshape(Nb, m)
-                X[k] = r / (jw - diag[k])[:, None]
-        H[s:s + Nb] = np.moveaxis((Ct @ X2).reshape(p, Nb, m), 0, 1)
+                X[k] = r / (sb - diag[k])[:, None]
+        H[i:i + Nb] = np.moveaxis((Ct @ X2).reshape(p, Nb, m), 0, 1)
     H += D[None]
-    if not np.all(np.isfinite(H)):
-        raise _pole_error()
-    return H
+    return H, _hits_triangular(Tm, s, cont)
+
+
+# ----------------------------------------------------------------------
+def _check_system_sizes(n_states, p, m, seed):
+    for name, val in (("n_states", n_states), ("p", p), ("m", m), ("seed", seed)):
+        if isinstance(val, bool) or not isinstance(val, (int, np.integer)):
+            raise TypeError(f"{name} must be an integer, got {type(val).__name__}")
+    if n_states < 2 or n_states % 2:
+        raise ValueError(f"n_states must be even and >= 2, got {n_states}")
+    if p < 1 or m < 1:
+        raise ValueError(f"p and m must be >= 1, got p={p}, m={m}")
+
+
+def _modal_blocks(n_states, zeta, f_min, f_max):
+    """Block-diagonal A of lightly damped modes (normal 2 x 2 blocks)."""
+    from ._validate import as_positive
+
+    zeta = as_positive(zeta, "zeta")
+    if zeta >= 1:
+        raise ValueError(f"zeta must be in (0, 1), got {zeta}")
+    f_min, f_max = as_positive(f_min, "f_min"), as_positive(f_max, "f_max")
+    if f_min > f_max:
+        raise ValueError(f"f_min must be <= f_max, got {f_min} > {f_max}")
+    k = n_states // 2
+    wn = 2 * np.pi * np.logspace(np.log10(f_min), np.log10(f_max), k)
+    A = np.zeros((n_states, n_states))
+    for i, wi in enumerate(wn):
+        s, c = -zeta * wi, wi * np.sqrt(1 - zeta ** 2)
+        A[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[s, c], [-c, s]]
+    return A
 
 
 def lightly_damped_system(n_states: int, p: int = 6, m: int = 6, *,
@@ -319,28 +871,9 @@ def lightly_damped_system(n_states: int, p: int = 6, m: int = 6, *,
     """
     import control as ct
 
-    from ._validate import as_positive
-
-    for name, val in (("n_states", n_states), ("p", p), ("m", m), ("seed", seed)):
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)):
-            raise TypeError(f"{name} must be an integer, got {type(val).__name__}")
-    if n_states < 2 or n_states % 2:
-        raise ValueError(f"n_states must be even and >= 2, got {n_states}")
-    if p < 1 or m < 1:
-        raise ValueError(f"p and m must be >= 1, got p={p}, m={m}")
-    zeta = as_positive(zeta, "zeta")
-    if zeta >= 1:
-        raise ValueError(f"zeta must be in (0, 1), got {zeta}")
-    f_min, f_max = as_positive(f_min, "f_min"), as_positive(f_max, "f_max")
-    if f_min > f_max:
-        raise ValueError(f"f_min must be <= f_max, got {f_min} > {f_max}")
+    _check_system_sizes(n_states, p, m, seed)
+    A = _modal_blocks(n_states, zeta, f_min, f_max)
     rng = np.random.default_rng(seed)
-    k = n_states // 2
-    wn = 2 * np.pi * np.logspace(np.log10(f_min), np.log10(f_max), k)
-    A = np.zeros((n_states, n_states))
-    for i, wi in enumerate(wn):
-        s, c = -zeta * wi, wi * np.sqrt(1 - zeta ** 2)
-        A[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[s, c], [-c, s]]
     Q1 = np.linalg.qr(rng.standard_normal((n_states, n_states)))[0]
     Q2 = np.linalg.qr(rng.standard_normal((n_states, n_states)))[0]
     S = Q1 @ np.diag(np.logspace(0, 1, n_states)) @ Q2
@@ -348,3 +881,56 @@ def lightly_damped_system(n_states: int, p: int = 6, m: int = 6, *,
     return ct.ss(S @ A @ Si, S @ rng.standard_normal((n_states, m)),
                  rng.standard_normal((p, n_states)) @ Si,
                  rng.standard_normal((p, m)))
+
+
+def ill_conditioned_system(n_states: int, p: int = 6, m: int = 6, *,
+                           zeta: float = 0.005, f_min: float = 1.0,
+                           f_max: float = 1e3, seed: int = 0):
+    """A seeded lightly damped system with ill-conditioned eigenvectors.
+
+    The modes of :func:`lightly_damped_system`, hidden by a dense
+    similarity ``T`` with standard normal entries:
+    ``A = T Lambda T^{-1}``, ``B = T B0``, ``C = C0 T^{-1}`` (``B0``,
+    ``C0``, ``D`` standard normal), so that ``G = C0 (sI - Lambda)^{-1} B0
+    + D``. For 300 states ``cond(T)`` is ``4e2 .. 4e4`` depending on the
+    seed (``1.2e3`` for seed 3) and the unit eigenvector matrix of ``A``
+    has ``cond ~ 1e3 .. 1e5``.
+
+    Parameters
+    ----------
+    n_states : int
+        Number of states, even, >= 2.
+    p, m : int
+        Numbers of outputs and inputs, >= 1.
+    zeta : float
+        Modal damping ratio [-], in (0, 1).
+    f_min, f_max : float
+        Lowest and highest natural frequency [Hz], ``0 < f_min <= f_max``.
+    seed : int
+        Seed of ``np.random.default_rng``.
+
+    Returns
+    -------
+    G : control.StateSpace
+    cond_T : float
+        The 2-norm condition number of ``T``.
+
+    Raises
+    ------
+    ValueError
+        If ``n_states`` is odd or < 2, ``p`` or ``m`` < 1, ``zeta`` not in
+        (0, 1), or the frequencies are not ordered positive numbers.
+    TypeError
+        If the sizes or the seed are not integers.
+    """
+    import control as ct
+
+    _check_system_sizes(n_states, p, m, seed)
+    L = _modal_blocks(n_states, zeta, f_min, f_max)
+    rng = np.random.default_rng(seed)
+    T = rng.standard_normal((n_states, n_states))
+    Ti = np.linalg.inv(T)
+    G = ct.ss(T @ L @ Ti, T @ rng.standard_normal((n_states, m)),
+              rng.standard_normal((p, n_states)) @ Ti,
+              rng.standard_normal((p, m)))
+    return G, float(np.linalg.cond(T))

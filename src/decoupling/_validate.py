@@ -218,30 +218,78 @@ def as_bool(x, name: str) -> bool:
     return bool(x)
 
 
-def as_statespace(G, name: str = "G"):
-    """Check that ``G`` is a continuous-time :class:`control.StateSpace`.
+def as_statespace(G, name: str = "G", *, allow_discrete: bool = False):
+    """Check that ``G`` is a :class:`control.StateSpace` and return it.
 
-    Transfer functions are converted to state space.
+    Transfer functions (python-control's, or scipy.signal's) and scipy.signal
+    ``lti``/``dlti`` systems (``StateSpace``, ``TransferFunction``,
+    ``ZerosPolesGain``) are converted to a :class:`control.StateSpace` with
+    the same sampling time.
+
+    Parameters
+    ----------
+    G : control.StateSpace, control.TransferFunction, scipy.signal.lti or scipy.signal.dlti
+        The system.
+    name : str
+        Name of the argument, used in the error messages.
+    allow_discrete : bool
+        Accept discrete-time systems (``dt > 0``, or ``dt=True`` for an
+        unspecified sampling time). By default only continuous-time systems
+        (``dt`` 0 or None) pass, for the functions that need them.
+
+    Returns
+    -------
+    control.StateSpace
 
     Raises
     ------
     TypeError
-        If ``G`` is not a python-control LTI system.
+        If ``G`` is not an LTI system (the message says how to build one,
+        e.g. from a tuple ``(A, B, C, D)``).
     ValueError
-        If ``G`` is discrete-time or its matrices are not finite.
+        If ``G`` is discrete-time and ``allow_discrete`` is not set, if its
+        matrices are not finite, or if a scipy.signal system cannot be
+        converted (an improper transfer function).
     """
     import control as ct
 
+    if type(G).__module__.startswith("scipy.signal"):
+        G = _from_scipy_signal(G, name)
     if isinstance(G, ct.TransferFunction):
         G = ct.ss(G)
     if not isinstance(G, ct.StateSpace):
-        raise TypeError(f"{name} must be a control.StateSpace, got {_describe(G)}")
-    if G.dt not in (0, None):
+        hint = ""
+        if isinstance(G, (tuple, list)):
+            hint = ("; for a tuple (A, B, C, D) use control.ss(A, B, C, D), "
+                    "for (num, den) control.tf(num, den)")
+        raise TypeError(f"{name} must be a control.StateSpace (or a "
+                        f"control.TransferFunction, or a scipy.signal lti/dlti "
+                        f"system), got {_describe(G)}{hint}")
+    if G.dt not in (0, None) and not allow_discrete:
         raise ValueError(f"{name} must be continuous-time, got dt={G.dt}")
     for part in ("A", "B", "C", "D"):
         if not np.all(np.isfinite(getattr(G, part))):
             raise ValueError(f"{name}.{part} contains NaN or inf")
     return G
+
+
+def _from_scipy_signal(G, name):
+    """A scipy.signal ``lti``/``dlti`` system as a control.StateSpace."""
+    import control as ct
+    import scipy.signal as sig
+
+    if not isinstance(G, (sig.lti, sig.dlti)):
+        raise TypeError(f"{name} must be a control.StateSpace or a "
+                        f"scipy.signal lti/dlti system, got {_describe(G)} "
+                        f"(convert it with control.ss(A, B, C, D))")
+    try:
+        ss = G.to_ss()
+    except ValueError as exc:                 # improper transfer function
+        raise ValueError(f"{name} (a scipy.signal {type(G).__name__}) cannot "
+                         f"be converted to state space: {exc}") from None
+    dt = 0 if isinstance(G, sig.lti) else G.dt
+    return ct.ss(np.atleast_2d(ss.A), np.atleast_2d(ss.B),
+                 np.atleast_2d(ss.C), np.atleast_2d(ss.D), dt)
 
 
 def as_int(x, name: str, *, minimum=None) -> int:

@@ -15,7 +15,7 @@ import warnings
 
 import numpy as np
 
-from ._freqresp import freqresp
+from ._freqresp import _finite_response
 from ._lti import transform
 from ._validate import (as_array, as_full_rank, as_names, as_positive,
                         as_square, as_statespace)
@@ -194,7 +194,7 @@ def svd_decoupling(G, wc):
     if G.noutputs < G.ninputs:
         raise ValueError(f"G must have at least as many outputs as inputs, "
                          f"got {G.noutputs} outputs and {G.ninputs} inputs")
-    H = freqresp(G, wc)[0]
+    H = _finite_response(G, wc, "wc")[0]
     H1 = real_approximation(H)
     err = np.linalg.norm(np.abs(H1) - np.abs(H)) / np.linalg.norm(H)
     if err > 0.1:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._freqresp import freqresp
+from ._freqresp import _finite_response
 from ._lti import transform
 from ._validate import (as_array, as_full_rank, as_names, as_positive,
                         as_square, as_statespace)
@@ -61,7 +61,7 @@ def diagonal_controller(G, wc, w0):
                          f"{G.ninputs} inputs")
     wc = as_positive(wc, "wc")
     w0 = as_positive(w0, "w0")
-    d = np.abs(np.diagonal(freqresp(G, wc)[0]))
+    d = np.abs(np.diagonal(_finite_response(G, wc, "wc")[0]))
     if np.any(d == 0):
         raise ValueError(f"G has a zero diagonal element at wc: "
                          f"{np.flatnonzero(d == 0).tolist()}")

@@ -288,8 +288,13 @@ def _from_scipy_signal(G, name):
         raise ValueError(f"{name} (a scipy.signal {type(G).__name__}) cannot "
                          f"be converted to state space: {exc}") from None
     dt = 0 if isinstance(G, sig.lti) else G.dt
-    return ct.ss(np.atleast_2d(ss.A), np.atleast_2d(ss.B),
-                 np.atleast_2d(ss.C), np.atleast_2d(ss.D), dt)
+    A, B, C, D = (np.atleast_2d(np.asarray(x, float))
+                  for x in (ss.A, ss.B, ss.C, ss.D))
+    if not (np.any(B) and np.any(C)):
+        # a static gain: scipy.signal gives it a placeholder state
+        # (A = B = C = 0), which would be a pole at s = 0
+        A, B, C = np.zeros((0, 0)), np.zeros((0, D.shape[1])), np.zeros((D.shape[0], 0))
+    return ct.ss(A, B, C, D, dt)
 
 
 def as_int(x, name: str, *, minimum=None) -> int:

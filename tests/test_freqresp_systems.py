@@ -209,7 +209,24 @@ def test_defective_clusters_inside_a_dense_plant(G, modal_error, monkeypatch):
     # the block path handles the cluster itself, without the Schur path
     monkeypatch.setattr(_freqresp, "_schur_path", None)
     for method in ("auto", "block"):
-        assert rel_err(freqresp(G, w, method=method), R) <= EXACT
+        info = {}
+        H, _ = _freqresp._response(G, w, method, info)
+        assert info["path"] == "block" and info["clusters"] in ([4], [2])
+        assert rel_err(H, R) <= EXACT
+
+
+def test_block_path_with_a_frequency_on_a_pole(monkeypatch):
+    # a Jordan cluster and an undamped mode at 10 rad/s: the block path
+    # evaluates the cluster, returns inf at 10 and is exact elsewhere
+    G = dense([-3 * np.eye(4) + np.diag(np.ones(3), 1), modes([10.0], [0.0])[0]]
+              + modes(np.logspace(0, 2, 10), [0.01] * 10), seed=6)
+    w = np.logspace(-2, 2, 401)
+    monkeypatch.setattr(_freqresp, "_schur_path", None)
+    with pytest.warns(RuntimeWarning, match="omega = 10 rad/s"):
+        H = freqresp(G, w, method="block")
+    assert np.all(np.isinf(H[300].real))
+    rest = np.arange(w.size) != 300
+    assert rel_err(H[rest], refined(G, 1j * w[rest])) <= EXACT
 
 
 def test_block_decomposition_identities():
@@ -240,29 +257,38 @@ def test_ill_conditioned_eigenvectors_small():
     w = 2 * np.pi * np.logspace(-1, 2, 300)
     R = refined(G, 1j * w)
     err_ct = rel_err(ct_response(G, w), R)
+    paths = set()
     for method in METHODS:
-        err = rel_err(freqresp(G, w, method=method), R)
+        info = {}
+        H, _ = _freqresp._response(G, w, method, info)
+        paths.add(info["path"])
+        err = rel_err(H, R)
         assert err <= max(5 * err_ct, EXACT) and err <= 1e-10, (method, err, err_ct)
+    assert paths == {"modal", "block", "schur"}   # cond(X) ~ 4e3: auto is modal
 
 
 @pytest.mark.slow
 def test_ill_conditioned_eigenvectors_300_states():
     # the benchmark's case: cond(T) = 2.7e3, the unit eigenvector matrix of
-    # the balanced A is past MODAL_COND_LIMIT, so "auto" takes the block path
+    # the balanced A is past MODAL_COND_LIMIT, so "auto" checks the modal
+    # sum's rounding error before keeping it; "block" takes the Schur form
     G, cond_T = ill_conditioned_system(300, zeta=0.02, f_min=10.0, seed=0)
     assert 1e3 <= cond_T <= 1e5
     Ab = matrix_balance(np.asarray(G.A), separate=True)[0]
     assert not _freqresp._modal_ok(np.linalg.eig(Ab)[1])
     w = 2 * np.pi * np.logspace(-1, 4, 10_000)
-    H = freqresp(G, w)
     Hc = ct_response(G, w)
-    # reference at the 60 largest peaks and 60 spread frequencies
-    idx = np.unique(np.concatenate([np.arange(0, w.size, w.size // 60),
-                                    np.argsort(np.abs(H).max(axis=(1, 2)))[-60:]]))
-    R = refined(G, 1j * w[idx])
-    err, err_ct = rel_err(H[idx], R), rel_err(Hc[idx], R)
-    assert err <= 1e-9 and err <= 5 * err_ct, (err, err_ct)
-    assert rel_err(H, Hc) <= 1e-9
+    for method, path in (("auto", "modal, checked"), ("block", "block")):
+        info = {}
+        H, hit = _freqresp._response(G, w, method, info)
+        assert info["path"] == path and not hit.any()
+        # reference at the 60 largest peaks and 60 spread frequencies
+        idx = np.unique(np.concatenate([np.arange(0, w.size, w.size // 60),
+                                        np.argsort(np.abs(H).max(axis=(1, 2)))[-60:]]))
+        R = refined(G, 1j * w[idx])
+        err, err_ct = rel_err(H[idx], R), rel_err(Hc[idx], R)
+        assert err <= 1e-9 and err <= 5 * err_ct, (method, err, err_ct)
+        assert rel_err(H, Hc) <= 1e-9
 
 
 # ----------------------------------------------------------------------

@@ -21,10 +21,11 @@ Balancing
     ``A`` is first balanced as LAPACK's ``gebal`` does
     (:func:`scipy.linalg.matrix_balance`: a permutation and a diagonal
     scaling by powers of 2, so exact): ``Ab = P^-1 A P``, ``Bb = P^-1 B``,
-    ``Cb = C P``, the same transfer function. A state scaling of
-    ``1e-4 ... 1e4`` (``|A_ij|`` from ``1e-8`` to ``1e8``) otherwise costs
-    six digits (``7e-7`` relative error, python-control's too); balanced,
-    the error is that of the well scaled system (``< 1e-13``).
+    ``Cb = C P``, the same transfer function. With a state scaling of
+    ``1e-4 ... 1e4`` (``|A_ij|`` from ``2e-7`` to ``3e9``) of a 20-state
+    plant the unbalanced Schur path's relative error was ``7e-2``
+    (python-control's ``4e-2``); balanced, ``3e-14``, that of the well
+    scaled plant (``tests/test_freqresp_systems.py``).
 ``"modal"``
     ``Ab = X diag(lambda) X^{-1}`` (``numpy.linalg.eig``, unit columns), so
     that ``G(s) = sum_k W_k / (s - lambda_k) + D`` with
@@ -54,54 +55,62 @@ Balancing
 
 Choice of the path (``method="auto"``)
 --------------------------------------
-The modal path is taken when the 1-norm condition number of its unit
-eigenvector matrix, estimated from the LU factors that also give
+The modal path is taken at once when the 1-norm condition number of its
+unit eigenvector matrix, estimated from the LU factors that also give
 ``X^{-1} B`` (LAPACK ``gecon``), is ``cond_1(X) <=`` :data:`MODAL_COND_LIMIT`
-``= 1e4``: its error is then below ``1e4 eps`` of its terms. Otherwise the
-block path is taken, which needs no condition on the eigenvectors:
+``= 1e4``: its error is then below ``1e4 eps`` of its terms. Past that
+limit, the condition number says little, and the error of the sum is
+measured instead:
 
-* A large ``cond(X)`` alone does not make modal sums inaccurate. The
+* A large ``cond(X)`` alone does not make a modal sum inaccurate. The
   computed modal form is the exact one of a matrix ``A + E`` with
   ``A x_k - lambda_k x_k`` of order ``eps ||A||`` for every ``k``, which to
-  first order moves ``G`` as much as the ``eps ||A||`` backward error of the
+  first order moves ``G`` as much as the ``eps ||A||`` backward error of a
   direct solve (``y_j E x_k`` is bounded by ``eps ||A|| ||y_j||`` in both).
-  What a modal sum adds is the rounding of the sum itself,
+  What a modal sum adds is the rounding of the sum itself, about
   ``eps * S(s)`` with ``S(s) = sum_b |C_b (sI - T_bb)^{-1} B_b|`` (entry by
-  entry): large only when large terms cancel, i.e. for eigenvalues that are
-  close *and* have nearly parallel eigenvectors (a nearly defective
-  cluster, or a Jordan block). A dense random similarity (``A = T Lambda
-  T^{-1}`` with standard normal ``T``, ``cond(T) ~ 1e3``, eigenvector
-  matrix ``cond ~ 1e4 .. 1e5``) gives ``eps S / max|G| ~ 3e-16``: no
-  cancellation, and the modal sum is as accurate as the direct solve (its
-  error against a reference refined in extended precision is within a
-  factor 2 of python-control's own, both set by the conditioning of the
-  eigenvalues, ``~ eps ||A|| kappa / (zeta omega)``).
-* So the block path starts with 1 x 1 blocks (the eigenvectors of ``T``
-  by back substitution, ``Y^{-1}`` triangular) and accepts the result when
-  ``eps * max S <=`` :data:`CANCEL_TOL` ``* max|G|`` (``1e-13``; measured:
-  the estimate is within a factor 2 of the true error of the triangular
-  modal form). Otherwise the blocks whose terms alone exceed a tenth of
-  that budget are merged with their flagged neighbours (eigenvalues closer
-  than twice their distance to the evaluated ``s``), reordered together and
-  evaluated as one block each; a second failure merges all flagged blocks
-  into one, a third takes the ``"schur"`` path. The eigenvector matrix's
-  ``LU`` solve (the ``"modal"`` path) is avoided here: with ill-conditioned
-  eigenvectors its error is up to 50 times ``eps S``, the triangular
-  ``Y^{-1}`` of the Schur form stays at ``eps S``.
-* A Hessenberg form with batched solves was measured too: it is as costly
-  per frequency as the Schur path (``O(n^2 m)`` per frequency for the
-  elimination and back substitution), so it cannot reach 10 times
-  TB05AD's speed.
+  entry, over the terms or blocks ``b``): large only when large terms
+  cancel, i.e. for eigenvalues that are close *and* have nearly parallel
+  eigenvectors (a nearly defective cluster, a Jordan block). A dense
+  random similarity (``A = T Lambda T^{-1}``, ``T`` standard normal,
+  ``cond(T) ~ 1e3``, ``cond(X) ~ 1e4 .. 1e5``) gives ``eps max S / max|G|
+  ~ 3e-16``: no cancellation, and the modal sum is as accurate as a direct
+  solve. Against a reference refined in extended precision the error of
+  either path below was 0.8 to 4.5 times python-control's own on such
+  300-state systems (seeds 0, 3, 4 and 7, zeta from 0.5 to 2 %), all of
+  them set by the conditioning of the eigenvalues, ``~ eps ||A|| kappa /
+  (zeta omega)``.
+* So past the limit the eigenvector path computes ``S`` with its sum (in
+  float32: it is an estimate) and keeps its result when
+  ``100 eps max S <=`` :data:`CANCEL_TOL` ``* max|G|`` (``1e-13``; the
+  margin 100 because the LU solve with ``X`` amplified the error of the
+  sum up to 50 times on nearly defective test systems).
+* Otherwise the block path: it starts with 1 x 1 blocks (the eigenvectors
+  of ``T`` by back substitution, ``Y`` unit upper triangular, whose error
+  stayed between a third of and ``eps S`` on the same systems, so no
+  margin) and accepts the result when ``eps max S <= CANCEL_TOL max|G|``,
+  first with the cheap bound ``S <= sum_b max_s |term_b|``. Otherwise the
+  blocks whose terms alone exceed a tenth of that budget are merged with
+  their flagged neighbours (eigenvalues closer than twice their distance
+  to the evaluated ``s``), moved together and evaluated as one block each;
+  a second failure merges all flagged blocks into one, a third (or a
+  cluster of more than 64) takes the ``"schur"`` path. Exactly repeated
+  eigenvalues start in one block.
+* Measured on the benchmark's 300-state ill-conditioned system (6 x 6,
+  ``N = 1e4``, ``make bench``): the Schur path is 3 times as fast as
+  python-control, the checked modal and the block path 25 to 50 times
+  (the latter computes a Schur form, the former ``S``: about the same
+  cost). A batched Hessenberg elimination in numpy (``O(n^2 m)`` per
+  frequency like TB05AD, chunks of 100 frequencies, no pivoting) took
+  4.5 s at ``N = 1e3``, 4 times python-control's time: the per-frequency
+  ``O(n^2)`` work of any Hessenberg or triangular solve cannot reach 10
+  times TB05AD's speed; a (block) modal sum's ``O(n p m)`` can.
 
-Measured on the benchmark's 300-state, 6 x 6, lightly damped system with a
-dense standard normal similarity (``make bench``): the Schur path is 2-3
-times as fast as python-control, the block path 20-40 times, at the
-accuracy of python-control (see README, "Speed").
-
-``method="modal"`` forces the eigenvector path; if ``cond_1(X)`` is above
-the limit, the result is checked by the same measure of its rounding error
-(with a margin of 100 for the ``LU`` solve) and a ``ValueError`` is raised
-when it fails (a Jordan block): it never returns a silently wrong result.
+``method="modal"`` forces the eigenvector path: past the limit its result
+is checked in the same way, and a ``ValueError`` is raised when
+``100 eps max S`` exceeds ``1e-10`` of ``max|G|`` (a Jordan block): it
+never returns a silently wrong result. ``method="block"`` starts at the
+block path.
 
 Poles on the axis
 -----------------
@@ -113,9 +122,17 @@ conditioning, so that a stable pole at ``-1e-5`` rad/s beside a 20 kHz
 mode, or poles spread from ``-1e-8`` to ``-1e8`` rad/s, are not taken for
 poles on the axis at ``omega = 0``. There, as in python-control, the
 response is ``inf + nan j`` and a ``RuntimeWarning`` names the frequency;
-the other frequencies are exact. Eigenvalues inside a cluster of the block
-path or on the Schur path are tested with their ``kappa`` computed from
-the triangular form.
+the other frequencies are exact. On the block and Schur paths ``kappa_k``
+is computed from the triangular form (its left and right eigenvectors by
+back substitution), for the eigenvalues near the axis only.
+
+Discrete time
+-------------
+For ``dt > 0`` (``dt=True``: ``dt = 1``) the response is ``G(exp(j omega
+dt))`` for ``0 <= omega <= pi / dt``; past the Nyquist frequency
+``pi / dt`` a ``ValueError`` names it (python-control only warns there).
+The same paths apply with ``s`` on the unit circle, and a pole on the unit
+circle is treated as one on the axis.
 """
 from __future__ import annotations
 
@@ -219,8 +236,8 @@ def freqresp(G, omega, *, method: str = "auto") -> np.ndarray:
     >>> freqresp(ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), [0.0]).shape
     (1, 1, 1)
     >>> Gd = ct.c2d(ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), 0.01)
-    >>> abs(freqresp(Gd, [0.0])[0, 0, 0])            # DC gain kept
-    1.0000000000000002
+    >>> round(float(abs(freqresp(Gd, [0.0])[0, 0, 0])), 12)   # DC gain kept
+    1.0
     """
     G = as_statespace(G, allow_discrete=True)
     w = as_frequencies(omega)
@@ -326,8 +343,14 @@ def _balance(A, B, C):
     return Ab, B[perm] / scale[:, None], C[:, perm] * scale[None, :]
 
 
-def _response(G, w, method):
-    """``(H, hit)``: the response and the frequencies on a pole (bool, (N,))."""
+def _response(G, w, method, info=None):
+    """``(H, hit)``: the response and the frequencies on a pole (bool, (N,)).
+
+    ``info``: a dict that receives the path taken (``"path"``: ``"modal"``,
+    ``"modal, checked"``, ``"block"`` or ``"schur"``) and the sizes of the
+    clusters of the block path (``"clusters"``), for benchmarks and tests.
+    """
+    info = {} if info is None else info
     if not isinstance(method, str) or method not in _METHODS:
         raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
     s, cont = _points(G, w)
@@ -335,6 +358,7 @@ def _response(G, w, method):
                   np.asarray(G.C, float), np.asarray(G.D, float))
     n = A.shape[0]
     if n == 0:
+        info["path"] = "static"
         H = np.broadcast_to(D.astype(complex), (w.size,) + D.shape).copy()
         return H, np.zeros(w.size, bool)
     A, B, C = _balance(A, B, C)
@@ -343,15 +367,20 @@ def _response(G, w, method):
     # right limit (D); a frequency on a pole gives inf/nan, replaced below
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         if method in ("auto", "modal"):
-            out = _modal_path(A, B, C, D, s, cont, forced=method == "modal")
+            out = _modal_path(A, B, C, D, s, cont, method == "modal", info)
         if out is None and method in ("auto", "block"):
-            out = _block_path(A, B, C, D, s, cont)
+            info["path"] = "block"
+            out = _block_path(A, B, C, D, s, cont, info)
         if out is None:
+            info["path"] = "schur"
             out = _schur_path(A, B, C, D, s, cont)
     H, hit = out
     if np.any(hit):
+        H[hit] = 0.0                     # checked below, then set to inf + nan j
+    finite = np.isfinite(H).all()
+    if np.any(hit):
         H[hit] = complex(np.inf, np.nan)
-    if not np.all(np.isfinite(H[~hit])):
+    if not finite:
         raise ValueError("G(j omega) overflows float64: omega or the matrices "
                          "of G are too large")
     return H, hit
@@ -449,7 +478,7 @@ def _modal_ok(T) -> bool:
     return _cond_ok(T, _factor(T))
 
 
-def _modal_path(A, B, C, D, s, cont, forced):
+def _modal_path(A, B, C, D, s, cont, forced, info):
     from scipy.linalg import lu_solve
 
     n = A.shape[0]
@@ -464,21 +493,11 @@ def _modal_path(A, B, C, D, s, cont, forced):
                              "use method='auto' or 'schur'")
         return None
     ill = 1.0 / rcond > MODAL_COND_LIMIT
-    if ill and not forced:
-        return None
     Bt = lu_solve(lu, B.astype(complex), check_finite=False)  # X^-1 B, (n, m)
     Ct = C @ X                                               # (p, n)
     H, S = _modal_sum(lam, Ct, Bt, D, s, cont, want_S=ill)
-    if ill:
-        est = 100 * _EPS * S.max() / np.abs(H).max()     # 100: the LU solve
-        if not est <= _FORCED_MODAL_TOL:
-            raise ValueError(f"method='modal' is inaccurate for this A: its "
-                             f"eigenvectors are nearly parallel (cond "
-                             f"{1 / rcond:.2g}, estimated error {est:.1g} of "
-                             f"max|G|; nearly defective eigenvalues): use "
-                             f"method='auto', 'block' or 'schur'")
     # poles on the axis: kappa_k = ||row k of X^-1|| (unit columns)
-    kmax = 10 * n / (rcond * np.linalg.norm(X, 1))       # >= kappa_k
+    kmax = 10 * n / (rcond * np.linalg.norm(X, 1))           # >= kappa_k
     cand = _near_axis(lam, s, cont, _pole_bound(lam, kmax))
     hit = np.zeros(s.size, bool)
     if cand.size:
@@ -488,6 +507,18 @@ def _modal_path(A, B, C, D, s, cont, forced):
         kap = np.linalg.norm(rows, axis=0)
         hit = _hits(lam[cand], _POLE_TOL * _EPS * np.minimum(kap, _KAPPA_CAP)
                     * np.abs(lam[cand]), s)
+    if ill and np.any(~hit):
+        ok = ~hit
+        est = 100 * _EPS * S[ok].max() / np.abs(H[ok]).max()  # 100: the LU solve
+        if not forced and not est <= CANCEL_TOL:
+            return None                                      # the block path
+        if not est <= _FORCED_MODAL_TOL:
+            raise ValueError(f"method='modal' is inaccurate for this A: its "
+                             f"eigenvectors are nearly parallel (cond "
+                             f"{1 / rcond:.2g}, estimated error {est:.1g} of "
+                             f"max|G|; nearly defective eigenvalues): use "
+                             f"method='auto', 'block' or 'schur'")
+    info["path"] = "modal, checked" if ill else "modal"
     return H, hit
 
 
@@ -500,9 +531,11 @@ def _modal_sum(lam, Ct, Bt, D, s, cont, want_S=False):
     p, m = Ct.shape[0], Bt.shape[1]
     N = s.size
     W = (Ct.T[:, :, None] * Bt[:, None, :]).reshape(n, p * m)
-    Wa = np.abs(W) if want_S else None
+    # S is an estimate: float32 is plenty (and twice as fast); overflow
+    # gives inf, which fails the accuracy test as it should
+    Wa = np.abs(W).astype(np.float32) if want_S else None
     H = np.empty((N, p * m), dtype=complex)
-    S = np.empty((N, p * m)) if want_S else None
+    S = np.empty((N, p * m), np.float32) if want_S else None
     Dr = D.reshape(1, p * m)
     # 1 / (s - lambda) in real arithmetic, by cache-sized blocks
     step = max(16, _MODAL_BLOCK // max(n, 1))
@@ -530,7 +563,10 @@ def _modal_sum(lam, Ct, Bt, D, s, cont, want_S=False):
         np.matmul(Rb, W, out=Hb)
         Hb += Dr                                             # while in cache
         if want_S:
-            np.matmul(1.0 / np.sqrt(den), Wa, out=S[i:i + step])
+            q = den.astype(np.float32)
+            np.sqrt(q, out=q)
+            np.reciprocal(q, out=q)                          # 1 / |s - lambda|
+            np.matmul(q, Wa, out=S[i:i + step])
     return (H.reshape(N, p, m), None if S is None else S.reshape(N, p, m))
 
 
@@ -619,25 +655,25 @@ def _reorder(T, Z, clusters):
     return T, Z, np.array(starts)
 
 
-def _block_sums(T, starts, Ct, Bt, D, s, cont, want_S):
-    """``H`` and ``S`` of a block-diagonal form, and each block's peak term."""
-    n = T.shape[0]
+def _block_sums(T, starts, Ct, Bt, D, s, cont, want_S, ok):
+    """``H`` and ``S`` of a block-diagonal form, and each block's peak term.
+
+    ``ok``: the frequencies (not on a pole) over which the peaks are taken.
+    """
     size = np.diff(starts)
-    p, m = Ct.shape[0], Bt.shape[1]
-    N = s.size
     one = starts[:-1][size == 1]
     d = np.diag(T)
     H, S = _modal_sum(d[one], Ct[:, one], Bt[one], D, s, cont, want_S)
     # peak of each singleton term over the grid: max|W_k| / min_i |s_i - lambda_k|
     peaks = np.empty(size.size)
     r = np.abs(Ct[:, one]).max(axis=0) * np.abs(Bt[one]).max(axis=1)
-    peaks[size == 1] = r / _min_distance(d[one], s, cont)
+    peaks[size == 1] = r / _min_distance(d[one], s[ok], cont)
     for b in np.flatnonzero(size > 1):
         c0, c1 = starts[b], starts[b + 1]
         Hb = _triangular_block(T[c0:c1, c0:c1], Ct[:, c0:c1], Bt[c0:c1], s)
         H += Hb
         Ha = np.abs(Hb)
-        peaks[b] = Ha.max()
+        peaks[b] = Ha[ok].max()
         if want_S:
             S += Ha
     return H, S, peaks
@@ -706,7 +742,7 @@ def _clusters(lam, dist, flagged, close):
     return [idx[g].tolist() for g in _components(adj)]
 
 
-def _block_path(A, B, C, D, s, cont):
+def _block_path(A, B, C, D, s, cont, info):
     from scipy.linalg import solve_triangular
 
     n = A.shape[0]
@@ -717,6 +753,13 @@ def _block_path(A, B, C, D, s, cont):
     same = np.abs(d[:, None] - d[None, :]) <= 1e3 * _EPS * np.maximum(
         ad[:, None], ad[None, :])
     clusters = [c for c in _components(same) if len(c) > 1]
+    # poles on the axis (singletons and cluster members alike, kappa from T;
+    # invariant under the reordering): left out of the accuracy test
+    hit = _hits_triangular(T, s, cont)
+    ok = ~hit
+    if not np.any(ok):
+        info["path"] = "schur"
+        return _schur_path(A, B, C, D, s, cont)
     starts = np.arange(n + 1)
     for attempt in range(3):
         if clusters:
@@ -726,15 +769,15 @@ def _block_path(A, B, C, D, s, cont):
         Y = _decouple(T, starts)
         Bt = solve_triangular(Y, Z.conj().T @ B, unit_diagonal=True)
         Ct = (C @ Z) @ Y
-        H, _, peaks = _block_sums(T, starts, Ct, Bt, D, s, cont, want_S=False)
-        scale = np.abs(H).max()
+        H, _, peaks = _block_sums(T, starts, Ct, Bt, D, s, cont, False, ok)
+        scale = np.abs(H[ok]).max()
         budget = CANCEL_TOL * scale / _EPS
-        ok = np.isfinite(scale) and np.all(np.isfinite(peaks))
-        if ok and peaks.sum() <= budget:
+        good = np.isfinite(scale) and np.all(np.isfinite(peaks))
+        if good and peaks.sum() <= budget:
             break                                            # cheap bound
-        if ok:
-            _, S, _ = _block_sums(T, starts, Ct, Bt, D, s, cont, want_S=True)
-            if S.max() <= budget:
+        if good:
+            _, S, _ = _block_sums(T, starts, Ct, Bt, D, s, cont, True, ok)
+            if S[ok].max() <= budget:
                 break
         flagged = ~(peaks <= 0.1 * budget) if np.isfinite(scale) else \
             np.ones(peaks.size, bool)
@@ -746,7 +789,7 @@ def _block_path(A, B, C, D, s, cont):
         blk_of = np.repeat(np.arange(size.size), size)
         d = np.diag(T)
         flag_pos = flagged[blk_of]
-        groups = _clusters(d, _min_distance(d, s, cont), flag_pos,
+        groups = _clusters(d, _min_distance(d, s[ok], cont), flag_pos,
                            close=attempt == 0)
         merged = {}
         for g in groups:                   # whole blocks stay together
@@ -760,8 +803,8 @@ def _block_path(A, B, C, D, s, cont):
         clusters = [c for c in clusters if len(c) > 1]
         if not clusters:
             return None
-    # poles on the axis: singletons and cluster members, kappa from T
-    return H, _hits_triangular(T, s, cont)
+    info["clusters"] = [int(k) for k in np.diff(starts) if k > 1]
+    return H, hit
 
 
 # ----------------------------------------------------------------------

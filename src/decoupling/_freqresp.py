@@ -430,12 +430,10 @@ def _kappa_triangular(T, k):
     return float(kappa) if np.isfinite(kappa) else _KAPPA_CAP
 
 
-def _hits_triangular(T, s, cont, positions=None):
-    """Pole test for eigenvalues on the diagonal of a triangular T."""
+def _hits_triangular(T, s, cont):
+    """Pole test for the eigenvalues on the diagonal of a triangular T."""
     lam = np.diag(T)
-    idx = np.arange(lam.size) if positions is None else np.asarray(positions)
-    cand = idx[_near_axis(lam[idx], s, cont,
-                          _pole_bound(lam[idx], _KAPPA_CAP))]
+    cand = _near_axis(lam, s, cont, _pole_bound(lam, _KAPPA_CAP))
     if cand.size == 0:
         return np.zeros(s.size, bool)
     kap = np.array([_kappa_triangular(T, k) for k in cand])

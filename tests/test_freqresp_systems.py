@@ -36,6 +36,9 @@ from decoupling._validate import as_statespace
 
 METHODS = ["auto", "modal", "block", "schur"]
 EXACT = 1e-12
+#: the ill-conditioned cases need the refinement's extra digits (x86 has them)
+EXTENDED = pytest.mark.skipif(np.finfo(np.longdouble).eps >= np.finfo(float).eps,
+                              reason="numpy's longdouble is double here")
 
 
 def rel_err(H, R):
@@ -250,6 +253,7 @@ def test_block_decomposition_identities():
 
 # ----------------------------------------------------------------------
 # ill-conditioned eigenvectors
+@EXTENDED
 def test_ill_conditioned_eigenvectors_small():
     G, cond_T = ill_conditioned_system(60, 3, 2, zeta=0.05, f_min=1.0, f_max=10.0,
                                        seed=2)
@@ -268,6 +272,7 @@ def test_ill_conditioned_eigenvectors_small():
 
 
 @pytest.mark.slow
+@EXTENDED
 def test_ill_conditioned_eigenvectors_300_states():
     # the benchmark's case: cond(T) = 2.7e3, the unit eigenvector matrix of
     # the balanced A is past MODAL_COND_LIMIT, so "auto" checks the modal

@@ -730,6 +730,8 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
         Limits of the transmissibility axis, ``0 < lo < hi``.
     xlim : (float, float), optional
         Frequency span shown [Hz], ``0 < lo < hi`` (default: ``f``'s).
+    ncols : int, optional
+        Panels per row, >= 1 (default: all panels in one row).
 
     Returns
     -------
@@ -740,14 +742,14 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
     TypeError
         If ``f`` or a response is not numeric (``f`` complex),
         ``responses`` is not a dict, ``channels`` is not a list of integer
-        pairs, a label is not a string, ``fig`` is not a Figure or ``ylim``
-        or ``xlim`` not a pair.
+        pairs, a label is not a string, ``fig`` is not a Figure, ``ylim``
+        or ``xlim`` not a pair, or ``ncols`` not an integer.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, a response is
         not 3-D, not finite or has not one matrix per frequency,
         ``channels`` is empty or has a pair out of range, ``labels`` does
-        not have one entry per channel, or ``ylim``/``xlim`` is not
-        ``0 < lo < hi``.
+        not have one entry per channel, ``ylim``/``xlim`` is not
+        ``0 < lo < hi``, or ``ncols < 1``.
     """
     import matplotlib.pyplot as plt
 

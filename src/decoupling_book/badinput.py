@@ -215,7 +215,8 @@ def _cases():
              lambda: report.compare(np.eye(2), np.eye(3), decimals=2)),
         Case("report.fmt_number", "a string",
              lambda: report.fmt_number("0.5")),
-    ] + _figure_cases() + _numerics_cases(G, wc) + _strategy_cases()
+    ] + _figure_cases() + _numerics_cases(G, wc) + _strategy_cases() + \
+        _freqresp_cases()
 
 
 def _figure_cases():
@@ -292,6 +293,30 @@ def _strategy_cases():
              lambda: strategies.cases("Stewart platform", la=0.3)),
         Case("schematics.test_model", "unknown parameter `bogus=1.0`",
              lambda: schematics.test_model(bogus=1.0)),
+    ]
+
+
+def _freqresp_cases():
+    """Systems a user brings to freqresp (issue 14)."""
+    import control as ct
+    import scipy.signal
+
+    from decoupling import decouple, design, freqresp
+
+    osc = ct.ss([[0.0, 1.0], [-100.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]])
+    jordan = ct.ss(-np.eye(4) + np.diag(np.ones(3), 1), np.ones((4, 1)),
+                   np.ones((1, 4)), [[0.0]])
+    return [
+        Case("freqresp", "the tuple `(A, B, C, D)` instead of a system",
+             lambda: freqresp((osc.A, osc.B, osc.C, osc.D), [1.0])),
+        Case("freqresp", "an improper scipy.signal transfer function s^2/(s+1)",
+             lambda: freqresp(scipy.signal.TransferFunction([1, 0, 0], [1, 1]), [1.0])),
+        Case("freqresp", "`method='modal'` on a Jordan block (defective A)",
+             lambda: freqresp(jordan, [1.0], method="modal")),
+        Case("decouple.svd_decoupling", "wc on an undamped pole (10 rad/s)",
+             lambda: decouple.svd_decoupling(osc, 10.0)),
+        Case("design.diagonal_controller", "wc on an undamped pole (10 rad/s)",
+             lambda: design.diagonal_controller(osc, 10.0, 1.0)),
     ]
 
 

@@ -12,6 +12,7 @@ parts:
       - file: book/ch5_stewart_platform
   - caption: Beyond the report
     chapters:
+      - file: book/measured_plant
       - file: book/actuator_placement
       - file: book/bad_input
       - file: book/api

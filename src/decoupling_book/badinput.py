@@ -215,7 +215,7 @@ def _cases():
              lambda: report.compare(np.eye(2), np.eye(3), decimals=2)),
         Case("report.fmt_number", "a string",
              lambda: report.fmt_number("0.5")),
-    ] + _numerics_cases(G, wc)
+    ] + _numerics_cases(G, wc) + _identify_cases()
 
 
 def _numerics_cases(G, wc):
@@ -268,6 +268,36 @@ def _numerics_cases(G, wc):
                  m.statespace(), ct.ss(m.statespace(disturbances=True),
                                        inputs=["Dx", "Dy", "Rz", "a", "b", "c"]),
                  m.J_sensors, m.J_actuators, fc=10.0)),
+    ]
+
+
+def _identify_cases():
+    """Issue 16: time records given to ``identify.frf``."""
+    from decoupling import identify
+
+    rng = np.random.default_rng(16)
+    u = rng.standard_normal((2000, 2))
+    y = u @ np.array([[1.0, 0.5], [0.2, 1.0]])
+    gap = u.copy()
+    gap[7, 0] = np.nan
+    return [
+        Case("identify.frf", "records of different lengths",
+             lambda: identify.frf(u, y[:-1], 100.0)),
+        Case("identify.frf", "200 samples, fewer than `nperseg=256`",
+             lambda: identify.frf(u[:200], y[:200], 100.0, nperseg=256)),
+        Case("identify.frf", "a NaN in a record (a dropout)",
+             lambda: identify.frf(gap, y, 100.0)),
+        Case("identify.frf", "records passed as (channels, T)",
+             lambda: identify.frf(u.T, y.T, 100.0)),
+        Case("identify.frf", "correlated inputs (one signal on both)",
+             lambda: identify.frf(np.c_[u[:, 0], 2 * u[:, 0]], y, 100.0)),
+        Case("identify.frf", "an input not excited (constant)",
+             lambda: identify.frf(np.c_[u[:, 0], np.zeros(2000)], y, 100.0)),
+        Case("identify.frf", "`fs=0`", lambda: identify.frf(u, y, 0.0)),
+        Case("identify.frf", "`nperseg=256.0` (a float)",
+             lambda: identify.frf(u, y, 100.0, nperseg=256.0)),
+        Case("identify.frf", "unknown window `'hanning2'`",
+             lambda: identify.frf(u, y, 100.0, window="hanning2")),
     ]
 
 

@@ -13,6 +13,7 @@ parts:
   - caption: Beyond the report
     chapters:
       - file: book/three_strategies
+      - file: book/measured_plant
       - file: book/actuator_placement
       - file: book/bad_input
       - file: book/api

@@ -13,16 +13,22 @@ $(STAMP): requirements.txt pyproject.toml
 	touch $(STAMP)
 
 ## book: build the static HTML site into _build/html, executing every notebook
+## (Sphinx reads, and myst-nb executes, JOBS pages at a time; a rebuild
+## re-executes only the pages whose notebook changed)
+JOBS ?= 2
 book: $(STAMP)
-	$(BIN)/jupyter-book build . --builder html -W --keep-going
+	$(BIN)/python tools/build.py $(JOBS) . --builder html -W --keep-going
 
-## test: unit tests and doctests of src/ (with the browser test of the built
-## site and the notebooks run by papermill), then every
-## notebook of book/ under nbval; builds the site first if it is missing
-test: $(STAMP)
-	test -f _build/html/index.html || $(MAKE) book
-	$(BIN)/python -m pytest -p no:cacheprovider
-	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book
+## test: brings the site up to date (make book), then, JOBS at a time
+## (pytest-xdist): the unit tests and the doctests of src/, the slow tests
+## (notebooks run by papermill with other parameters, reproducibility, the
+## browser test of the site, the figures against the report's), and nbval
+## over every notebook of the book as the build executed it
+## (_build/jupyter_execute/book): each is executed again in a fresh kernel
+## and every text output must equal the build's.
+test: book
+	$(BIN)/python -m pytest -p no:cacheprovider -n $(JOBS) --dist loadfile \
+	  --nbval tests src _build/jupyter_execute/book
 
 ## lab: open the notebooks interactively in JupyterLab, with jupyterlab-myst
 ## (MyST directives, {numref}, {eval}); as root (CI, these machines) it adds

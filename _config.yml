@@ -58,6 +58,7 @@ latex:
 sphinx:
   local_extensions:
     local_mathjax: book/_ext
+    parallel_read: book/_ext
   extra_extensions:
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon

@@ -1,7 +1,9 @@
 """Two executions of a chapter notebook give identical outputs.
 
-The chapter is run twice, each time in a fresh kernel (nbclient, as the
-book's build does), and every output is compared exactly: streams,
+The chapter as the book's build executed it (``_build/jupyter_execute``,
+myst-nb) is compared with one fresh execution in a new kernel (nbclient);
+without a build, the chapter is executed twice. Every output is compared
+exactly: streams,
 ``text/plain`` reprs (numbers printed to full precision), Markdown and
 LaTeX glued into the prose and tables, and the PNG bytes of the figures.
 Only memory addresses (``0x7f...``) are masked: they change from process to
@@ -25,6 +27,8 @@ pytestmark = pytest.mark.slow
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 #: A cheap chapter with figures, glued numbers and Markdown tables.
 CHAPTER = ROOT / "book" / "ch3_planar_stiffness.ipynb"
+#: The same chapter as the book's build executed it.
+BUILT = ROOT / "_build" / "jupyter_execute" / "book" / CHAPTER.name
 ADDRESS = re.compile(r"0x[0-9a-fA-F]{6,}")
 
 
@@ -73,7 +77,13 @@ def _png_chunks(png: bytes):
 
 @pytest.fixture(scope="module")
 def two_runs():
-    return _outputs(_execute(CHAPTER)), _outputs(_execute(CHAPTER))
+    """(the build's outputs, a fresh execution's): one execution, not two,
+    where the build already made one (``make test`` builds first)."""
+    if BUILT.is_file() and BUILT.stat().st_mtime >= CHAPTER.stat().st_mtime:
+        first = nbformat.read(BUILT, as_version=4)
+    else:
+        first = _execute(CHAPTER)
+    return _outputs(first), _outputs(_execute(CHAPTER))
 
 
 def test_chapter_has_numeric_outputs_to_compare(two_runs):

@@ -13,5 +13,6 @@ parts:
   - caption: Beyond the report
     chapters:
       - file: book/actuator_placement
+      - file: book/stewart_design
       - file: book/bad_input
       - file: book/api

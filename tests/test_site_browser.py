@@ -37,6 +37,7 @@ CHAPTER_FIGURES = {
     "ch4_spatial_stiffness": 2,
     "ch5_stewart_platform": 10,
     "actuator_placement": 1,
+    "stewart_design": 5,
 }
 
 if not Path(CHROMIUM).exists():

@@ -293,6 +293,11 @@ def test_geometry_maps_contract(small_map):
     legend = [t.get_text() for t in data_axes[0].get_legend().get_texts()]
     assert "report" in legend
     assert "masked: leg Jacobian singular" in legend       # the sums of 120 deg
+    assert sd.masked_reasons(small_map) == {"leg Jacobian singular": 5}   # sums of 120 deg
+    cross = sweep.stewart_map(spread_base=[-10.0, 30.0], spread_top=[60.0], n=2)
+    assert sd.masked_reasons(cross) == {"legs cross": 1}
+    with pytest.raises(TypeError, match="smap"):
+        sd.masked_reasons({})
     # the constant Jacobian radius says so
     assert any("constant" in t.get_text() for t in data_axes[0].texts)
     # lengths are drawn in mm

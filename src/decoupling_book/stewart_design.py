@@ -23,7 +23,7 @@ from decoupling._figures import as_dict as _as_dict
 from decoupling._figures import check_fig as _check_fig
 from decoupling._validate import as_array, as_bool, as_int, as_positive, as_real
 
-__all__ = ["FIELD_TITLES", "AXIS_LABELS", "matching_cube", "solve_center",
+__all__ = ["FIELD_TITLES", "AXIS_LABELS", "masked_reasons", "matching_cube", "solve_center",
            "spread_sum_deviation", "geometry_maps", "spread_sum_plot", "platforms"]
 
 #: Title of each scalar field of a :class:`decoupling.sweep.StewartMap`.
@@ -70,6 +70,34 @@ def _title(name, smap):
     if "Gershgorin" in t:
         t = t.replace(" [-]", f", {smap.f[0]:.3g}-{smap.f[-1]:.3g} Hz [-]")
     return t
+
+
+def masked_reasons(smap) -> dict:
+    """Why the masked geometries of a map were not computed, by kind.
+
+    Parameters
+    ----------
+    smap : decoupling.sweep.StewartMap
+        From :func:`decoupling.sweep.stewart_map`.
+
+    Returns
+    -------
+    dict of str -> int
+        Kind of reason (the text of :attr:`StewartMap.reasons` without its
+        numbers, e.g. ``"leg Jacobian singular"``, ``"legs cross"``) ->
+        number of masked geometries, sorted by kind; empty if none.
+
+    Raises
+    ------
+    TypeError
+        If ``smap`` is not a :class:`decoupling.sweep.StewartMap`.
+    """
+    smap = _check_map(smap)
+    out = {}
+    for text in smap.reasons.values():
+        k = _reason_kind(text)
+        out[k] = out.get(k, 0) + 1
+    return dict(sorted(out.items()))
 
 
 def _check_map(smap, name="smap"):

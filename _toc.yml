@@ -15,5 +15,6 @@ parts:
       - file: book/three_strategies
       - file: book/measured_plant
       - file: book/actuator_placement
+      - file: book/stewart_design
       - file: book/bad_input
       - file: book/api

@@ -6,6 +6,14 @@ STAMP := $(VENV)/.installed
 
 .PHONY: book test lab bench timings clean
 
+# One BLAS thread per process: results do not depend on the order of a
+# threaded BLAS's sums (two builds, and the build and nbval, give the same
+# numbers to the last digit), and JOBS processes do not oversubscribe the
+# cores.
+export OPENBLAS_NUM_THREADS := 1
+export OMP_NUM_THREADS := 1
+export MKL_NUM_THREADS := 1
+
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip

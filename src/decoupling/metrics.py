@@ -182,6 +182,11 @@ def rga(H) -> np.ndarray:
     p, m = H.shape[-2:]
     lead = H.shape[:-2]
     Hf = H.reshape((-1, p, m))
+    # Lambda(a H) = Lambda(H) for a scalar a != 0: work on H / max|H| so
+    # that huge or tiny (subnormal) entries neither overflow nor underflow
+    # in the inverse
+    scale = np.abs(Hf).max(axis=(-2, -1))
+    Hf = Hf / np.where(scale > 0, scale, 1.0)[:, None, None]
     with np.errstate(all="ignore"):
         if p == m:
             try:

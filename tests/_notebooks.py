@@ -28,6 +28,26 @@ def execute(chapter: str, parameters: dict | None = None, *, timeout=600):
     return nbformat.from_dict(nb)
 
 
+def built_or_execute(chapter: str):
+    """The chapter at its default parameters: the build's execution
+    (``_build/jupyter_execute``) when it is up to date with the notebook and
+    with ``src/`` (``tools/build.py`` records a hash of ``src/``), else a
+    fresh execution. Saves executing again what ``make book`` executed."""
+    import importlib.util
+
+    import nbformat
+
+    built = ROOT / "_build" / "jupyter_execute" / "book" / f"{chapter}.ipynb"
+    stamp = ROOT / "_build" / ".src-hash"
+    spec = importlib.util.spec_from_file_location("_build_tool", ROOT / "tools" / "build.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    fresh = (built.is_file() and stamp.is_file()
+             and built.stat().st_mtime >= (BOOK / f"{chapter}.ipynb").stat().st_mtime
+             and stamp.read_text() == tool.src_hash())
+    return nbformat.read(built, as_version=4) if fresh else execute(chapter)
+
+
 def outputs(nb):
     """Every output of every code cell, in order."""
     return [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]

@@ -37,7 +37,7 @@ def changed():
 
 @pytest.fixture(scope="module")
 def default():
-    return _notebooks.execute("ch5_stewart_platform")
+    return _notebooks.built_or_execute("ch5_stewart_platform")
 
 
 def _parameter_table(model):

@@ -27,6 +27,9 @@ pytestmark = pytest.mark.slow
 ROOT = Path(__file__).resolve().parents[1]
 SITE = Path(os.environ.get("DECOUPLING_SITE", ROOT / "_build" / "html"))
 SHOTS = ROOT / "_build" / "screenshots"
+#: DECOUPLING_SCREENSHOTS=full saves whole pages (slow on the long pages:
+#: 14 s for the API page); by default the first screen of each page
+FULL_PAGE = os.environ.get("DECOUPLING_SCREENSHOTS", "") == "full"
 CHROMIUM = os.environ.get("CHROMIUM", shutil.which("chromium") or "/usr/bin/chromium")
 
 #: minimum number of numbered figures on each chapter page
@@ -127,7 +130,7 @@ def test_page_renders(server, browser, page_path):
                                timeout=30_000)
         page.evaluate("MathJax.startup.promise.then(() => true)")
     page.screenshot(path=str(SHOTS / (page_path.replace("/", "_") + ".png")),
-                    full_page=True)
+                    full_page=FULL_PAGE)
 
     broken = page.evaluate(
         "Array.from(document.images).filter(i => !(i.complete && i.naturalWidth > 0))"

@@ -90,16 +90,29 @@ def build():
 
 
 def test():
+    """Time ``make test`` (after the build), and the share of each file."""
     make = subprocess.run(["make", "-n", "test"], cwd=ROOT, capture_output=True,
-                          text=True, check=True).stdout.splitlines()
-    cmds = [c for c in make if "pytest" in c]
+                          text=True, check=True).stdout.replace("\\\n", " ")
+    cmds = [c for c in make.splitlines() if "pytest" in c]
     total = 0.0
     print()
     for c in cmds:
-        t = _timed(c, shell=True)
+        t0 = time.perf_counter()
+        out = subprocess.run(c + " -q --durations=0", shell=True, cwd=ROOT,
+                             capture_output=True, text=True)
+        t = time.perf_counter() - t0
         total += t
-        print(f"{t:7.1f} s  {c}")
-    print(f"{total:7.1f} s  make test (after the build)")
+        per_file = {}
+        for line in out.stdout.splitlines():
+            m = re.match(r"([0-9.]+)s\s+(call|setup|teardown)\s+(\S+)", line)
+            if m:
+                f = m.group(3).split("::")[0]
+                per_file[f] = per_file.get(f, 0.0) + float(m.group(1))
+        print(f"{t:7.1f} s  {c.strip()}  (exit {out.returncode})")
+        for f, s in sorted(per_file.items(), key=lambda kv: -kv[1])[:15]:
+            print(f"{s:13.1f} s  {f}")
+    print(f"{total:7.1f} s  make test (after the build; test times above are "
+          "summed over both workers)")
 
 
 if __name__ == "__main__":

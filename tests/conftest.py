@@ -1,6 +1,7 @@
 """Test-suite configuration: what counts as slow.
 
-``pytest -m "not slow"`` runs the unit tests alone (well under 30 s). Slow
+``pytest -m "not slow"`` runs the unit tests alone (about 20 s on two
+workers, the default of ``pyproject.toml``). Slow
 are: the hypothesis fuzzing (every ``@given`` test, marked here), and the
 tests that execute notebooks, drive a browser or sweep large grids (marked
 ``@pytest.mark.slow`` or ``pytestmark`` in their modules).

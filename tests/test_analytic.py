@@ -224,7 +224,7 @@ def test_mass_tables_are_right(number):
 
 
 def test_table_2_1_independent():
-    m, I, la, ha = P0["m"], P0["I"], P0["la"], P0["ha"]
+    m, I = P0["m"], P0["I"]
     Jm = plants.gravimeter_model().J_actuators
     Ji = np.linalg.inv(Jm)
     assert_allclose(ar.report_table("2.1")["derived"], Ji.T @ np.diag([m, m, I]) @ Ji)

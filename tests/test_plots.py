@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from decoupling import freqresp, metrics, plants, plots, study  # noqa: E402
+from decoupling import freqresp, metrics, plots, study  # noqa: E402
 
 F = np.logspace(-1, 2, 60)
 W = 2 * np.pi * F

@@ -7,7 +7,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from decoupling import decouple, freqresp, metrics, plants, plots, sweep  # noqa: E402
+from decoupling import decouple, freqresp, plants, plots, sweep  # noqa: E402
 from decoupling_book import placement  # noqa: E402
 
 WC = 2 * np.pi * 10

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Build the landing page and ONE chapter, for a quick check while writing it:
-#   tools/build_chapter.sh book/ch1_gravimeter      -> /tmp/build_ch1_gravimeter/
+#   tools/build_chapter.sh book/ch1_gravimeter      -> /tmp/build_ch1_gravimeter/_build/html/
 # Cross-references to other chapters will not resolve in such a partial build
 # (the landing page links every chapter: its "undefined label" warnings are
 # expected here; any other WARNING is a real one).

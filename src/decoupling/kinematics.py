@@ -595,7 +595,7 @@ def diagonal_stiffness_frame(b, s, k, *, tol=1e-6):
     tol = as_positive(tol, "tol")
     b, s, k = normalise_struts(b, s, k)
     d = b.shape[1]
-    S = _translation_stiffness(b, s, k)
+    _translation_stiffness(b, s, k)          # raises if the struts do not span
     c46 = diagonality_conditions(b, s, k, np.zeros(d), tol=tol)["coupling"]["4.6"]
     if c46 > tol:
         raise ValueError(

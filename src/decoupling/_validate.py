@@ -155,7 +155,8 @@ _BOUNDS = {None: (None, "a finite number"),
            "nonnegative": (lambda v: v >= 0, "a non-negative finite number")}
 
 
-def as_scalar(x, name: str, *, bound=None, unit: str = "") -> float:
+def as_scalar(x, name: str, *, bound=None, unit: str = "",
+              finite: bool = True) -> float:
     """Return a finite real scalar as a python ``float``: THE scalar check.
 
     Every scalar argument of the package goes through here, so that the
@@ -175,6 +176,9 @@ def as_scalar(x, name: str, *, bound=None, unit: str = "") -> float:
         ``"nonnegative"``: ``>= 0``.
     unit : str
         Unit for the messages, e.g. ``"N/m"``.
+    finite : bool
+        Refuse NaN and infinities (with ``bound=None`` only, the default
+        True; a number shown to a reader may be ``inf``).
 
     Returns
     -------
@@ -203,7 +207,8 @@ def as_scalar(x, name: str, *, bound=None, unit: str = "") -> float:
                         f"{_describe(x)}")
     x = float(x)
     test, what = _BOUNDS[bound]
-    if not np.isfinite(x) or (test is not None and not test(x)):
+    if (finite or bound is not None) and not np.isfinite(x) or \
+            (test is not None and not test(x)):
         raise ValueError(f"{name} must be {what}{unit_txt}, got {x!r}")
     return x
 

@@ -74,14 +74,13 @@ class Num:
     def __init__(self, value, fmt=".3g", unit=""):
         import numbers
 
+        from decoupling._validate import as_scalar
+
         if isinstance(value, np.ndarray) and value.ndim == 0:
             value = value[()]
-        if isinstance(value, (bool, np.bool_)) or not isinstance(
-                value, (numbers.Real, np.floating, np.integer)):
-            raise TypeError(f"value must be a real number, got "
-                            f"{type(value).__name__}")
+        x = as_scalar(value, "value", finite=False)
         integral = isinstance(value, (numbers.Integral, np.integer))
-        self.value = int(value) if integral else float(value)
+        self.value = int(x) if integral else x
         if not isinstance(fmt, str) or not isinstance(unit, str):
             raise TypeError("fmt and unit must be strings")
         try:

@@ -187,3 +187,15 @@ def test_transmissibility_panels_in_rows(data):
     assert [a.get_ylabel() for a in fig.axes[::2]] == [plots.LABELS["transmissibility"]] * 2
     with pytest.raises(ValueError, match="ncols"):
         plots.transmissibility(F, data["T"], channels=[(0, 0)], ncols=0)
+
+
+def test_transmissibility_line_styles(data):
+    """A curve that lies on another can be dashed, by name."""
+    T = {"a": data["T"]["SVD"], "b": data["T"]["SVD"]}
+    fig = plots.transmissibility(F, T, channels=[(0, 0)], linestyles={"b": "--"})
+    styles = {ln.get_label(): ln.get_linestyle() for ln in fig.axes[0].get_lines()}
+    assert styles == {"a": "-", "b": "--"}
+    with pytest.raises(ValueError, match="linestyles"):
+        plots.transmissibility(F, T, channels=[(0, 0)], linestyles={"c": "--"})
+    with pytest.raises(TypeError, match="linestyles"):
+        plots.transmissibility(F, T, channels=[(0, 0)], linestyles={"b": 2})

@@ -689,10 +689,26 @@ def _channel_responses(f, responses, channels):
     return data
 
 
-def _draw_channels(axes, f, data, channels, labels, xlim=None):
+def _as_linestyles(linestyles, data):
+    """``{response name: matplotlib line style}``, names among ``data``."""
+    if linestyles is None:
+        return {}
+    linestyles = _as_dict(linestyles, "linestyles")
+    unknown = sorted(set(linestyles) - set(data))
+    if unknown:
+        raise ValueError(f"linestyles names responses {unknown} that are not "
+                         f"among {list(data)}")
+    if not all(isinstance(v, str) for v in linestyles.values()):
+        raise TypeError("linestyles must map response names to line styles "
+                        "(strings such as '--')")
+    return dict(linestyles)
+
+
+def _draw_channels(axes, f, data, channels, labels, xlim=None, linestyles=None):
     """One panel per channel: the magnitude of every response, log-log; a
     response that is zero in a channel (:data:`ZERO_RELATIVE` of the largest
     magnitude drawn) is left out of its panel."""
+    linestyles = linestyles or {}
     largest = max(float(np.abs(H[:, i, j]).max()) for H in data.values()
                   for i, j in channels)
     for a, (ax, (i, j)) in enumerate(zip(axes, channels)):
@@ -702,7 +718,8 @@ def _draw_channels(axes, f, data, channels, labels, xlim=None):
                 ax.set_xscale("log")
                 ax.set_yscale("log")
                 continue
-            ax.loglog(f, mag, color=f"C{k}", label=name)
+            ax.loglog(f, mag, color=f"C{k}", label=name,
+                      ls=linestyles.get(name, "-"))
         ax.set_xlabel(LABELS["freq"])
         ax.set_xlim(*(xlim or (f[0], f[-1])))
         if labels:
@@ -710,7 +727,7 @@ def _draw_channels(axes, f, data, channels, labels, xlim=None):
 
 
 def transmissibility(f, responses, *, channels, labels=None, fig=None,
-                     ylim=(1e-4, 1e2), xlim=None, ncols=None):
+                     ylim=(1e-4, 1e2), xlim=None, ncols=None, linestyles=None):
     """Transmissibility (absolute payload motion / ground motion) panels.
 
     Parameters
@@ -732,6 +749,9 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
         Frequency span shown [Hz], ``0 < lo < hi`` (default: ``f``'s).
     ncols : int, optional
         Panels per row, >= 1 (default: all panels in one row).
+    linestyles : dict of str -> str, optional
+        Line style of some responses by name, e.g. ``{"SVD": "--"}`` to see
+        a curve that lies on another (default: solid).
 
     Returns
     -------
@@ -743,13 +763,15 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
         If ``f`` or a response is not numeric (``f`` complex),
         ``responses`` is not a dict, ``channels`` is not a list of integer
         pairs, a label is not a string, ``fig`` is not a Figure, ``ylim``
-        or ``xlim`` not a pair, or ``ncols`` not an integer.
+        or ``xlim`` not a pair, ``ncols`` not an integer, or
+        ``linestyles`` is not a dict of names to strings.
     ValueError
         If ``f`` is empty, not 1-D, negative or not finite, a response is
         not 3-D, not finite or has not one matrix per frequency,
         ``channels`` is empty or has a pair out of range, ``labels`` does
         not have one entry per channel, ``ylim``/``xlim`` is not
-        ``0 < lo < hi``, or ``ncols < 1``.
+        ``0 < lo < hi``, ``ncols < 1``, or ``linestyles`` names a response
+        that is not in ``responses``.
     """
     import matplotlib.pyplot as plt
 
@@ -769,7 +791,8 @@ def transmissibility(f, responses, *, channels, labels=None, fig=None,
     for ax in grid.ravel()[n:]:
         ax.set_visible(False)
     axes = grid.ravel()[:n]
-    _draw_channels(axes, f, data, channels, labels, xlim)
+    linestyles = _as_linestyles(linestyles, data)
+    _draw_channels(axes, f, data, channels, labels, xlim, linestyles)
     for ax in axes:
         ax.set_ylim(*ylim)
     for row in grid:

@@ -847,9 +847,11 @@ def _schur_path(A, B, C, D, s, cont, nb: int = 48):
 
 # ----------------------------------------------------------------------
 def _check_system_sizes(n_states, p, m, seed):
-    for name, val in (("n_states", n_states), ("p", p), ("m", m), ("seed", seed)):
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)):
-            raise TypeError(f"{name} must be an integer, got {type(val).__name__}")
+    from ._validate import as_int
+
+    n_states, p, m = (as_int(v, name) for name, v in
+                      (("n_states", n_states), ("p", p), ("m", m)))
+    as_int(seed, "seed")
     if n_states < 2 or n_states % 2:
         raise ValueError(f"n_states must be even and >= 2, got {n_states}")
     if p < 1 or m < 1:

@@ -42,14 +42,13 @@ block (see :func:`plant_block`).
 """
 from __future__ import annotations
 
-import numbers
 
 import numpy as np
 
 from ._figures import as_dict as _as_dict
 from ._figures import fig_ax as _fig_ax
 from .plots import LABELS as _LABELS
-from ._validate import (as_array, as_bool, as_names, as_nonnegative,
+from ._validate import (as_array, as_bool, as_int, as_names, as_nonnegative,
                         as_positive, as_real)
 
 __all__ = [
@@ -235,7 +234,8 @@ def _draw_wire(ax, i, w, blocks):
         k = w.get("label_at")
         if k is None:
             k = int(np.argmax(lengths))
-        if not isinstance(k, numbers.Integral) or not -len(seg) <= k < len(seg):
+        k = as_int(k, f"wires[{i}]['label_at']")
+        if not -len(seg) <= k < len(seg):
             raise ValueError(f"wires[{i}]['label_at'] must be a segment index "
                              f"in [0, {len(seg)}), got {k!r}")
         mid = (pts[k] + pts[k + 1]) / 2
@@ -384,7 +384,7 @@ def _chain_group(group, group_label, n):
         return ()
     idx = list(range(n)) if group is True else list(group)
     for i in idx:
-        if not isinstance(i, numbers.Integral) or not 0 <= i < n:
+        if not 0 <= as_int(i, "group indices") < n:
             raise ValueError(f"group indices must be in [0, {n}), got {i!r}")
     return [{"members": [f"b{i}" for i in idx], "label": group_label or ""}]
 
@@ -502,7 +502,7 @@ def feedback_diagram(labels, signals, *, controller=0, reference=None,
     if len(signals) != n:
         raise ValueError(f"signals must have len(labels) = {n} entries, got "
                          f"{len(signals)}")
-    if not isinstance(controller, numbers.Integral) or not 0 <= controller < n:
+    if not 0 <= as_int(controller, "controller") < n:
         raise ValueError(f"controller must be an index in [0, {n}), got "
                          f"{controller!r}")
     spacing = as_positive(spacing, "spacing")

@@ -113,29 +113,19 @@ def _is_zero(mag, largest) -> bool:
     return bool(np.max(mag) <= ZERO_RELATIVE * largest)
 
 
-def _as_lim(lim, name):
-    """Axis limits of a log axis: None, or ``(lo, hi)`` with ``0 < lo < hi``."""
+def _as_lim(lim, name, *, log=True):
+    """Axis limits: None, or ``(lo, hi)`` with ``lo < hi`` (and ``0 < lo``
+    on a log axis, ``log=True``)."""
     if lim is None:
         return None
     if isinstance(lim, (str, bytes)) or not hasattr(lim, "__len__") \
             or len(lim) != 2:
         raise TypeError(f"{name} must be a pair (lo, hi), got {lim!r}")
-    lo, hi = as_positive(lim[0], name), as_positive(lim[1], name)
+    check = as_positive if log else as_real
+    lo, hi = check(lim[0], name), check(lim[1], name)
     if not lo < hi:
-        raise ValueError(f"{name} must be (lo, hi) with 0 < lo < hi, got {lim!r}")
-    return lo, hi
-
-
-def _as_linear_lim(lim, name):
-    """Limits of a linear axis: None, or ``(lo, hi)`` with ``lo < hi``."""
-    if lim is None:
-        return None
-    if isinstance(lim, (str, bytes)) or not hasattr(lim, "__len__") \
-            or len(lim) != 2:
-        raise TypeError(f"{name} must be a pair (lo, hi), got {lim!r}")
-    lo, hi = as_real(lim[0], name), as_real(lim[1], name)
-    if not lo < hi:
-        raise ValueError(f"{name} must be (lo, hi) with lo < hi, got {lim!r}")
+        raise ValueError(f"{name} must be (lo, hi) with {'0 < ' if log else ''}"
+                         f"lo < hi, got {lim!r}")
     return lo, hi
 
 
@@ -625,7 +615,7 @@ def loop_gains(f, gains, *, ax=None, fc=None, ylim=None, phase=False,
         data[name] = L
     fc = None if fc is None else as_positive(fc, "fc")
     ylim = _as_lim(ylim, "ylim")
-    plim = _as_linear_lim(phase_lim, "phase_lim")
+    plim = _as_lim(phase_lim, "phase_lim", log=False)
     phase = as_bool(phase, "phase")
     group = as_bool(group, "group")
     if phase_ax is not None:
@@ -926,7 +916,7 @@ def diag_offdiag_bode(f, H, *, labels=None, ylabel=LABELS["acc_force"],
     _check_n(f, H)
     labels = as_names(labels, min(H.shape[1], H.shape[2]), "labels")
     ylim = _as_lim(ylim, "ylim")
-    plim = _as_linear_lim(phase_lim, "phase_lim")
+    plim = _as_lim(phase_lim, "phase_lim", log=False)
     fig = _check_fig(fig)
     if fig is None:
         fig = plt.figure(figsize=(7, 5.2))

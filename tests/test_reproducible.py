@@ -22,13 +22,13 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
+import _notebooks
+
 pytestmark = pytest.mark.slow
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 #: A cheap chapter with figures, glued numbers and Markdown tables.
 CHAPTER = ROOT / "book" / "ch3_planar_stiffness.ipynb"
-#: The same chapter as the book's build executed it.
-BUILT = ROOT / "_build" / "jupyter_execute" / "book" / CHAPTER.name
 ADDRESS = re.compile(r"0x[0-9a-fA-F]{6,}")
 
 
@@ -79,10 +79,7 @@ def _png_chunks(png: bytes):
 def two_runs():
     """(the build's outputs, a fresh execution's): one execution, not two,
     where the build already made one (``make test`` builds first)."""
-    if BUILT.is_file() and BUILT.stat().st_mtime >= CHAPTER.stat().st_mtime:
-        first = nbformat.read(BUILT, as_version=4)
-    else:
-        first = _execute(CHAPTER)
+    first = _notebooks.built_or_execute(CHAPTER.stem)
     return _outputs(first), _outputs(_execute(CHAPTER))
 
 

@@ -200,7 +200,7 @@ def _axes_record(fig) -> list:
     return out
 
 
-def figure(fig, *, report=None, name=None):
+def figure(fig, *, report=None):
     """Display a matplotlib figure as its cell's output, then close it.
 
     Parameters
@@ -212,8 +212,6 @@ def figure(fig, *, report=None, name=None):
         Number of the report's figure it mirrors, e.g. ``"1.4"``; recorded
         with the ranges of its axes for
         :mod:`decoupling_book.report_figures`.
-    name : str, optional
-        Also glue it under this name (for a ``{glue:figure}`` elsewhere).
 
     Returns
     -------
@@ -222,8 +220,8 @@ def figure(fig, *, report=None, name=None):
     Raises
     ------
     TypeError
-        If ``fig`` is not a matplotlib Figure, or ``report``/``name`` is
-        not a string.
+        If ``fig`` is not a matplotlib Figure, or ``report`` is neither a
+        string nor None.
     """
     import matplotlib.pyplot as plt
     from IPython.core.formatters import format_display_data
@@ -232,14 +230,11 @@ def figure(fig, *, report=None, name=None):
 
     if not isinstance(fig, Figure):
         raise TypeError(f"fig must be a matplotlib Figure, got {type(fig).__name__}")
-    for arg, val in (("report", report), ("name", name)):
-        if val is not None and not isinstance(val, str):
-            raise TypeError(f"{arg} must be a str or None, got {type(val).__name__}")
+    if report is not None and not isinstance(report, str):
+        raise TypeError(f"report must be a str or None, got {type(report).__name__}")
     bundle, metadata = format_display_data(fig)
     metadata[METADATA_KEY] = {"kind": "figure", "report_figure": report,
                               "axes": _axes_record(fig)}
-    if name is not None:
-        metadata["scrapbook"] = {"name": name, "mime_prefix": ""}
     display(bundle, raw=True, metadata=metadata)
     plt.close(fig)
 
